@@ -43,7 +43,9 @@ class KeyframeMap {
   void build();
   bool isBuilt() const { return built_; }
 
-  // The voxel-filtered map (after build()), in the keyframe's LiDAR frame.
+  // The voxel-filtered map (after build()), in the keyframe's LiDAR frame,
+  // in the kd-tree's leaf order (spatially coherent; indices from nearest()
+  // refer to it).
   const std::vector<Eigen::Vector3d>& points() const { return points_; }
   std::size_t pendingPointCount() const { return pending_.size(); }
 
