@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -69,35 +70,42 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
   // Keyframe-major: one kd-tree stays in cache while all queries use it; the
   // accepted associations are regrouped by query at the end. Keyframes are
   // independent, so they may be split across threads (each with its own
-  // output and counters, merged below).
-  std::vector<std::vector<F2FAssociation>> per_keyframe(keyframes.size());
+  // output and counters, merged below). The per-keyframe lists hold compact
+  // records (map point indices, not coordinates): the full associations are
+  // written once, already grouped, so the ~330-byte records are neither
+  // default-constructed nor copied twice (that memory traffic cost as much
+  // as the plane fits).
+  struct Accepted {
+    std::uint32_t query;
+    std::int32_t neighbor[kMaxF2FNeighbors];
+    double squared_distance[kMaxF2FNeighbors];
+    Plane plane;
+    double thickness;
+    double distance;
+  };
+  std::vector<std::vector<Accepted>> per_keyframe(keyframes.size());
   auto associateKeyframe = [&](std::size_t k, F2FStats& st) {
-    int indices[kMaxF2FNeighbors];
-    double squared[kMaxF2FNeighbors];
-    F2FAssociation a;
-    a.num_neighbors = K;
+    Accepted c;
+    Eigen::Vector3d neighbors[kMaxF2FNeighbors];
     const KeyframeMap& map = *keyframes[k].map;
     const std::vector<Eigen::Vector3d>& map_points = map.points();
-    std::vector<F2FAssociation>& accepted = per_keyframe[k];
+    std::vector<Accepted>& accepted = per_keyframe[k];
     accepted.reserve(num_queries);
     for (std::size_t qi = 0; qi < num_queries; ++qi) {
       if (!finite[qi]) continue;
       ++st.attempts;
       const Eigen::Vector3d q_k = T_rk_rn[k] * query_points_r[qi];
       // 1. k neighbours, the k-th closer than the gate.
-      const int found = map.nearest(q_k, K, options.max_neighbor_distance, indices, squared);
+      const int found = map.nearest(q_k, K, options.max_neighbor_distance, c.neighbor, c.squared_distance);
       if (found < K) {
         ++st.too_few_neighbors;
         continue;
       }
-      for (int j = 0; j < K; ++j) {
-        a.neighbors_r[j] = map_points[indices[j]];
-        a.neighbor_distances[j] = std::sqrt(squared[j]);
-      }
+      for (int j = 0; j < K; ++j) neighbors[j] = map_points[c.neighbor[j]];
       // 2. plane fit (FF-LINS: A m = -1 in the keyframe's LiDAR frame; the
       // sensor centre, the origin, does not lie on a plane it sees).
-      const PlaneFitResult fit = fitPlane(a.neighbors_r.data(), K, PlaneFitMethod::kAlgebraic,
-                                          Eigen::Vector3d::Zero(), options.plane_fit);
+      const PlaneFitResult fit =
+          fitPlane(neighbors, K, PlaneFitMethod::kAlgebraic, Eigen::Vector3d::Zero(), options.plane_fit);
       if (!fit.ok()) {
         ++st.degenerate_plane;
         continue;
@@ -105,7 +113,7 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
       // 3. every neighbour close to the plane.
       bool thin = true;
       for (int j = 0; j < K && thin; ++j) {
-        thin = std::abs(fit.plane.distance(a.neighbors_r[j])) <= options.max_neighbor_plane_distance;
+        thin = std::abs(fit.plane.distance(neighbors[j])) <= options.max_neighbor_plane_distance;
       }
       if (!thin) {
         ++st.thick_plane;
@@ -121,12 +129,11 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
         ++st.range_check;
         continue;
       }
-      a.query = static_cast<int>(qi);
-      a.keyframe = keyframes[k].id;
-      a.plane_r = fit.plane;
-      a.plane_thickness = fit.thickness;
-      a.point_distance = distance;
-      accepted.push_back(a);
+      c.query = static_cast<std::uint32_t>(qi);
+      c.plane = fit.plane;
+      c.thickness = fit.thickness;
+      c.distance = distance;
+      accepted.push_back(c);
       ++st.accepted;
     }
   };
@@ -153,19 +160,33 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
     s.range_check += st.range_check;
     s.accepted += st.accepted;
   }
-  std::vector<std::size_t> per_query(num_queries, 0);
-  for (const auto& accepted : per_keyframe) {
-    for (const F2FAssociation& f : accepted) ++per_query[f.query];
-  }
-  // Group by query (keyframes in the given order within a query).
+  // Group by query (keyframes in the given order within a query): each
+  // per-keyframe list is ascending in query, so a K-way merge by cursors.
   result.query_begin.resize(num_queries + 1);
-  result.query_begin[0] = 0;
-  for (std::size_t qi = 0; qi < num_queries; ++qi) result.query_begin[qi + 1] = result.query_begin[qi] + per_query[qi];
-  result.associations.resize(s.accepted);
-  std::vector<std::size_t> next(result.query_begin.begin(), result.query_begin.end() - 1);
-  for (const auto& accepted : per_keyframe) {
-    for (const F2FAssociation& f : accepted) result.associations[next[f.query]++] = f;
+  result.associations.reserve(s.accepted);
+  std::vector<std::size_t> cursor(keyframes.size(), 0);
+  for (std::size_t qi = 0; qi < num_queries; ++qi) {
+    result.query_begin[qi] = result.associations.size();
+    for (std::size_t k = 0; k < keyframes.size(); ++k) {
+      const std::vector<Accepted>& accepted = per_keyframe[k];
+      if (cursor[k] == accepted.size() || accepted[cursor[k]].query != qi) continue;
+      const Accepted& c = accepted[cursor[k]++];
+      const std::vector<Eigen::Vector3d>& map_points = keyframes[k].map->points();
+      result.associations.emplace_back();
+      F2FAssociation& a = result.associations.back();
+      a.query = static_cast<int>(qi);
+      a.keyframe = keyframes[k].id;
+      a.num_neighbors = K;
+      for (int j = 0; j < K; ++j) {
+        a.neighbors_r[j] = map_points[c.neighbor[j]];
+        a.neighbor_distances[j] = std::sqrt(c.squared_distance[j]);
+      }
+      a.plane_r = c.plane;
+      a.plane_thickness = c.thickness;
+      a.point_distance = c.distance;
+    }
   }
+  result.query_begin[num_queries] = result.associations.size();
   return result;
 }
 
