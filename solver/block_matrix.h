@@ -46,6 +46,9 @@ class BlockSymmetricMatrix {
   // pattern's size after swapping in an empty array.
   void swapValues(std::vector<double>* other) { values_.swap(*other); }
   void resizeValues() { values_.resize(value_count_); }
+  // Frees the value array, keeping the pattern (a matrix used as a pattern
+  // only); resizeValues() brings it back.
+  void releaseValues() { std::vector<double>().swap(values_); }
 
   // Pattern of block column j (sparse layout): rows and value offsets.
   const std::vector<int>& columnRows(int j) const { return rows_of_col_[j]; }

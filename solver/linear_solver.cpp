@@ -19,33 +19,44 @@ class DenseSolver final : public ReducedLinearSolver {
   void analyze(const BlockSymmetricMatrix&) override {}
 
   bool solve(const BlockSymmetricMatrix& S, const Eigen::VectorXd& rhs, Eigen::VectorXd* x) override {
+    return solveShifted(S, Eigen::VectorXd(), rhs, x);
+  }
+
+  bool solveShifted(const BlockSymmetricMatrix& S, const Eigen::VectorXd& shift, const Eigen::VectorXd& rhs,
+                    Eigen::VectorXd* x) override {
     const int n = S.size();
     if (S.isDense()) {
       Eigen::Map<const Eigen::MatrixXd> A(S.values(), n, n);
-      return factorAndSolve(A, rhs, x);
+      work_.resize(n, n);
+      work_.triangularView<Eigen::Lower>() = A.transpose();
+    } else {
+      work_ = S.toDense();
     }
-    dense_copy_ = S.toDense();
-    return factorAndSolve(dense_copy_, rhs, x);
-  }
-
- private:
-  // Only the upper triangle of A is read (that is what the assembly writes).
-  template <typename Matrix>
-  bool factorAndSolve(const Matrix& A, const Eigen::VectorXd& rhs, Eigen::VectorXd* x) {
-    llt_.compute(A);
-    if (llt_.info() == Eigen::Success) {
-      *x = llt_.solve(rhs);
-      if (x->allFinite()) return true;
+    if (shift.size() == n) work_.diagonal() += shift;
+    {
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(work_);  // in place
+      if (llt.info() == Eigen::Success) {
+        *x = llt.solve(rhs);
+        if (x->allFinite()) return true;
+      }
     }
-    ldlt_.compute(A);
+    // Fallback: LDLT on a fresh copy (the LLT overwrote the lower triangle).
+    if (S.isDense()) {
+      Eigen::Map<const Eigen::MatrixXd> A(S.values(), n, n);
+      work_.triangularView<Eigen::Lower>() = A.transpose();
+    } else {
+      work_ = S.toDense();
+    }
+    if (shift.size() == n) work_.diagonal() += shift;
+    ldlt_.compute(work_);
     if (ldlt_.info() != Eigen::Success) return false;
     *x = ldlt_.solve(rhs);
     return x->allFinite();
   }
 
-  Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> llt_;
-  Eigen::LDLT<Eigen::MatrixXd, Eigen::Upper> ldlt_;
-  Eigen::MatrixXd dense_copy_;
+ private:
+  Eigen::MatrixXd work_;  // lower triangle: S (+ shift), then L
+  Eigen::LDLT<Eigen::MatrixXd, Eigen::Lower> ldlt_;
 };
 
 #ifdef BALINS_WITH_CHOLMOD
@@ -101,10 +112,17 @@ class CholmodSolver final : public ReducedLinearSolver {
   }
 
   bool solve(const BlockSymmetricMatrix& S, const Eigen::VectorXd& rhs, Eigen::VectorXd* x) override {
+    return solveShifted(S, Eigen::VectorXd(), rhs, x);
+  }
+
+  bool solveShifted(const BlockSymmetricMatrix& S, const Eigen::VectorXd& shift, const Eigen::VectorXd& rhs,
+                    Eigen::VectorXd* x) override {
     if (!A_ || !L_) throw std::logic_error("CHOLMOD solver used before analyze()");
     double* ax = static_cast<double*>(A_->x);
     const double* sv = S.values();
     for (std::size_t p = 0; p < source_.size(); ++p) ax[p] = sv[source_[p]];
+    if (shift.size() == S.size())
+      for (int c = 0; c < S.size(); ++c) ax[static_cast<const int*>(A_->p)[c + 1] - 1] += shift[c];
     cholmod_factorize(A_, L_, &common_);
     if (common_.status != CHOLMOD_OK || L_->minor < L_->n) return false;
     std::copy(rhs.data(), rhs.data() + rhs.size(), static_cast<double*>(B_->x));
@@ -133,6 +151,14 @@ class CholmodSolver final : public ReducedLinearSolver {
 #endif
 
 }  // namespace
+
+bool ReducedLinearSolver::solveShifted(const BlockSymmetricMatrix& S, const Eigen::VectorXd& shift,
+                                       const Eigen::VectorXd& rhs, Eigen::VectorXd* x) {
+  BlockSymmetricMatrix shifted = S;
+  if (shift.size() == S.size())
+    for (int t = 0; t < S.size(); ++t) shifted.values()[shifted.diagonalIndex(t)] += shift[t];
+  return solve(shifted, rhs, x);
+}
 
 std::unique_ptr<ReducedLinearSolver> makeDenseSolver() { return std::make_unique<DenseSolver>(); }
 

@@ -1,6 +1,9 @@
 // Solvers for the reduced (Schur-complement) system S x = rhs (solver internal).
 //
-//   dense   - Eigen LLT on the upper triangle; if it fails (S not numerically
+//   dense   - Eigen LLT, in place in the lower triangle of a work matrix
+//             filled from S's upper triangle (the assembly writes the upper;
+//             Eigen's lower in-place LLT is ~15 % faster than its upper one
+//             on a 172 x 172 window); if it fails (S not numerically
 //             positive definite), LDLT with pivoting; the result must be finite.
 //   cholmod - SuiteSparse CHOLMOD on the block pattern expanded to scalar CSC
 //             (upper triangle, stype = 1): analyze() runs the fill-reducing
@@ -26,6 +29,12 @@ class ReducedLinearSolver {
   // Solves S x = rhs. Returns false if S is not positive definite or the
   // solution is not finite.
   virtual bool solve(const BlockSymmetricMatrix& S, const Eigen::VectorXd& rhs, Eigen::VectorXd* x) = 0;
+  // Solves (S + diag(shift)) x = rhs, S untouched: the LM damping of a system
+  // without eliminated blocks goes in here, so the undamped H needs no copy.
+  // The default copies S; the dense and CHOLMOD solvers add the shift while
+  // filling their own factorization storage.
+  virtual bool solveShifted(const BlockSymmetricMatrix& S, const Eigen::VectorXd& shift, const Eigen::VectorXd& rhs,
+                            Eigen::VectorXd* x);
 };
 
 std::unique_ptr<ReducedLinearSolver> makeDenseSolver();

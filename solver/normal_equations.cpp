@@ -34,6 +34,20 @@ void addJtJ(const double* Ja, const double* Jb, int m, int na, int nb, double* D
   using MB = Eigen::Matrix<double, Eigen::Dynamic, NB, (NB == 1 ? Eigen::ColMajor : Eigen::RowMajor)>;
   Eigen::Map<const MA> A(Ja, m, na);
   Eigen::Map<const MB> B(Jb, m, nb);
+  if constexpr (NA == 1 && NB != 1) {
+    // A 1 x nb block: Eigen stores a compile-time row vector row-major, so an
+    // OuterStride map of it would be contiguous; in the column-major target
+    // consecutive entries are `stride` apart (the dense layout, where a
+    // 1-dof block such as the time delay precedes a larger one).
+    Eigen::Map<Eigen::Matrix<double, NB, 1>, 0, Eigen::InnerStride<>> Dt(D, nb, Eigen::InnerStride<>(stride));
+    if (m == 1) {
+      Eigen::Map<const Eigen::Matrix<double, NB, 1>> b(Jb, nb);
+      Dt += Ja[0] * b;
+    } else {
+      Dt.noalias() += B.transpose() * A;
+    }
+    return;
+  }
   Eigen::Map<Eigen::Matrix<double, NA, NB>, 0, Stride> Dm(D, na, nb, Stride(stride));
   if (m == 1 && NA != Eigen::Dynamic && NB != Eigen::Dynamic) {
     // Scalar residual (plane-point factors): an outer product of two rows.
@@ -63,6 +77,33 @@ PairKernel pairKernel(int na, int nb) {
     case 6: return kernelForB<6>(nb);
     case 9: return kernelForB<9>(nb);
     default: return kernelForB<Eigen::Dynamic>(nb);
+  }
+}
+
+// Dense reduced layout, scalar residual (m = 1, the plane-point factors):
+// D += a^T b for the rows a (1 x na) and b (1 x nb), D column-major with outer
+// stride `stride`: nb column updates D(:, c) += b_c a, each a fixed-size
+// axpy for the common na (1, 3, 6, 9). Cheaper than the general kernel's
+// product set-up for a 6 x 6 outer product, and inlined in the factor loop.
+template <int NA>
+inline void addOuterDense(const double* a, const double* b, int na, int nb, double* D, int stride) {
+  using Col = Eigen::Matrix<double, NA, 1>;
+  Eigen::Map<const Col> av(a, na);
+  for (int c = 0; c < nb; ++c) {
+    Eigen::Map<Col> d(D + static_cast<long>(c) * stride, na);
+    d += b[c] * av;
+  }
+}
+
+inline void addOuter(const double* a, const double* b, int na, int nb, double* D, int stride) {
+  switch (na) {
+    case 1:
+      for (int c = 0; c < nb; ++c) D[static_cast<long>(c) * stride] += b[c] * a[0];
+      return;
+    case 3: addOuterDense<3>(a, b, na, nb, D, stride); return;
+    case 6: addOuterDense<6>(a, b, na, nb, D, stride); return;
+    case 9: addOuterDense<9>(a, b, na, nb, D, stride); return;
+    default: addOuterDense<Eigen::Dynamic>(a, b, na, nb, D, stride); return;
   }
 }
 
@@ -111,6 +152,7 @@ struct NormalEquations::Plan {
     int slot_begin = 0, num_slots = 0;
     int pair_begin = 0, num_pairs = 0;
     int residuals = 0;
+    int jacobian_size = 0;  // doubles of all its variable slots' Jacobians (contiguous)
   };
   struct Elim {
     int size = 0;
@@ -130,6 +172,12 @@ struct NormalEquations::Plan {
   std::vector<Elim> elims;
   std::vector<ErBlock> er;
   std::vector<long> schur_dest;
+  // Dense reduced layout: reduced-reduced contributions go straight to
+  // H(off_lo, off_hi) from the slots' offsets (no pair table); dense_n is the
+  // outer stride of the n x n array.
+  bool dense_rr = false;
+  int num_reduced = 0;
+  int dense_n = 0;
   int max_jacobian = 0;
   int max_residuals = 0;
   int max_slots = 0;
@@ -218,6 +266,7 @@ void NormalEquations::build(const std::vector<const FactorEntry*>& factors,
       }
       plan.slots.push_back(slot);
     }
+    fp.jacobian_size = jac;
     plan.max_jacobian = std::max(plan.max_jacobian, jac);
     plan.max_residuals = std::max(plan.max_residuals, fp.residuals);
     plan.max_slots = std::max(plan.max_slots, fp.num_slots);
@@ -266,6 +315,9 @@ void NormalEquations::build(const std::vector<const FactorEntry*>& factors,
     s_.initSparse(reduced_sizes, std::move(rows_of_col));
   }
   h_rr_ = s_;
+  // Without eliminated blocks S is H_rr itself (solveDamped passes the
+  // damping as a shift): s_ keeps only the pattern, saving an n x n copy.
+  if (num_elim == 0) s_.releaseValues();
   h_ee_.assign(ee_acc, 0.0);
   a_inv_.assign(ee_acc, 0.0);
   h_er_.assign(er_acc, 0.0);
@@ -279,12 +331,21 @@ void NormalEquations::build(const std::vector<const FactorEntry*>& factors,
       for (int l = k; l < el.er_end; ++l) plan.schur_dest.push_back(s_.blockValueOffset(plan.er[k].r, plan.er[l].r));
   }
 
-  // Pair destinations of every factor.
+  // Pair destinations of every factor (in the dense layout only the pairs
+  // that touch an eliminated block; reduced pairs are addressed directly).
+  plan.dense_rr = dense_reduced;
+  plan.num_reduced = num_reduced_;
+  plan.dense_n = reduced_size_;
   std::size_t num_pairs = 0;
   for (const Plan::FactorPlan& fp : plan.factors) {
-    int free_slots = 0;
-    for (int s = 0; s < fp.num_slots; ++s) free_slots += plan.slots[fp.slot_begin + s].variable >= 0 ? 1 : 0;
-    num_pairs += static_cast<std::size_t>(free_slots) * (free_slots + 1) / 2;
+    int free_slots = 0, elim_slots = 0;
+    for (int s = 0; s < fp.num_slots; ++s) {
+      const int v = plan.slots[fp.slot_begin + s].variable;
+      free_slots += v >= 0 ? 1 : 0;
+      elim_slots += v >= num_reduced_ ? 1 : 0;
+    }
+    num_pairs += dense_reduced ? static_cast<std::size_t>(elim_slots) * free_slots
+                               : static_cast<std::size_t>(free_slots) * (free_slots + 1) / 2;
   }
   plan.pairs.reserve(num_pairs);
   for (Plan::FactorPlan& fp : plan.factors) {
@@ -309,6 +370,8 @@ void NormalEquations::build(const std::vector<const FactorEntry*>& factors,
           auto it = std::lower_bound(plan.er.begin() + el.er_begin, plan.er.begin() + el.er_end, r,
                                      [](const Plan::ErBlock& eb, int v) { return eb.r < v; });
           p = {se, sr, kER, it->offset, el.size, nullptr};
+        } else if (dense_reduced) {
+          continue;  // accumulate() writes it from the slot offsets
         } else {
           const int a = ss.variable <= su.variable ? s : u;
           const int b = ss.variable <= su.variable ? u : s;
@@ -338,6 +401,23 @@ bool NormalEquations::Plan::accumulate(const FactorPlan& fp, const Targets& t, S
   Eigen::Map<const Eigen::VectorXd> rv(r, m);
   const double sq = rv.squaredNorm();
   const RobustWeights w = robustWeights(fp.entry->loss.get(), sq, full_triggs, cost);
+  if (m == 1) {
+    // Scalar residual: the variable slots' Jacobians form one contiguous
+    // row g; b -= rho' r g, and the Triggs-corrected row is
+    // sqrt(rho') (1 - alpha) g (r r^T / s = 1).
+    const double gscale = w.gradient_scale * r[0];
+    for (int s = 0; s < fp.num_slots; ++s) {
+      const Slot& slot = slots[fp.slot_begin + s];
+      if (slot.variable < 0) continue;
+      const double* g = ptrs[s];
+      double* bs = t.b + slot.b_offset;
+      for (int k = 0; k < slot.tangent; ++k) bs[k] -= gscale * g[k];
+    }
+    if (fp.entry->loss) {
+      const double scale = w.sqrt_rho1 * (1.0 - w.alpha_over_s * sq);
+      Eigen::Map<Eigen::VectorXd>(jac, fp.jacobian_size) *= scale;
+    }
+  } else {
   for (int s = 0; s < fp.num_slots; ++s) {
     const Slot& slot = slots[fp.slot_begin + s];
     if (slot.variable < 0) continue;
@@ -353,11 +433,37 @@ bool NormalEquations::Plan::accumulate(const FactorPlan& fp, const Targets& t, S
       J *= w.sqrt_rho1;
     }
   }
+  }
   double* bases[3] = {t.rr, t.ee, t.er};
   for (int k = 0; k < fp.num_pairs; ++k) {
     const Pair& p = pairs[fp.pair_begin + k];
     p.kernel(ptrs[p.a], ptrs[p.b], m, slots[fp.slot_begin + p.a].tangent, slots[fp.slot_begin + p.b].tangent,
              bases[p.target] + p.offset, p.stride);
+  }
+  if (dense_rr) {
+    // Reduced pairs into the dense upper triangle: block (lo, hi) at
+    // hi * n + lo with lo <= hi the slots' scalar offsets (the reduced
+    // offsets equal the full-order ones, R comes first).
+    const int n = dense_n;
+    for (int s = 0; s < fp.num_slots; ++s) {
+      const Slot& ss = slots[fp.slot_begin + s];
+      if (ss.variable < 0 || ss.variable >= num_reduced) continue;
+      for (int u = s; u < fp.num_slots; ++u) {
+        const Slot& su = slots[fp.slot_begin + u];
+        if (su.variable < 0 || su.variable >= num_reduced) continue;
+        const bool s_first = ss.b_offset <= su.b_offset;
+        const Slot& lo = s_first ? ss : su;
+        const Slot& hi = s_first ? su : ss;
+        const double* J_lo = ptrs[s_first ? s : u];
+        const double* J_hi = ptrs[s_first ? u : s];
+        double* D = t.rr + static_cast<long>(hi.b_offset) * n + lo.b_offset;
+        if (m == 1) {
+          addOuter(J_lo, J_hi, lo.tangent, hi.tangent, D, n);
+        } else {
+          pairKernel(lo.tangent, hi.tangent)(J_lo, J_hi, m, lo.tangent, hi.tangent, D, n);
+        }
+      }
+    }
   }
   return true;
 }
@@ -457,6 +563,18 @@ bool NormalEquations::solveDamped(double lambda, double min_diag, double max_dia
   const Plan& plan = *plan_;
   const auto t0 = Clock::now();
   auto damp = [&](double h) { return lambda * std::min(std::max(h, min_diag), max_diag); };
+  if (plan.elims.empty()) {
+    // Nothing to eliminate: S = H_rr, the damping goes to the solver as a
+    // diagonal shift (no copy of H_rr; the dense solver factors in its own
+    // work matrix).
+    shift_.resize(reduced_size_);
+    for (int t = 0; t < reduced_size_; ++t) shift_[t] = damp(h_rr_.values()[h_rr_.diagonalIndex(t)]);
+    dx->resize(total_size_);
+    bool ok = true;
+    if (reduced_size_ > 0) ok = solver.solveShifted(h_rr_, shift_, b_, dx);
+    if (time_solve_s) *time_solve_s += secondsSince(t0);
+    return ok && dx->allFinite();
+  }
   // S = H_rr + lambda D_r, rhs = b_r.
   std::copy(h_rr_.values(), h_rr_.values() + h_rr_.numValues(), s_.values());
   for (int t = 0; t < reduced_size_; ++t) s_.values()[s_.diagonalIndex(t)] += damp(h_rr_.values()[h_rr_.diagonalIndex(t)]);

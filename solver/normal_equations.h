@@ -99,7 +99,9 @@ class NormalEquations {
   int numEliminatedBlocks() const { return static_cast<int>(ordered_.size()) - num_reduced_; }
   int numResiduals() const { return num_residuals_; }
   const BlockSymmetricMatrix& reducedHessian() const { return h_rr_; }  // undamped H_rr
-  const BlockSymmetricMatrix& schurMatrix() const { return s_; }        // S of the last solveDamped
+  // S of the last solveDamped; without eliminated blocks only its pattern
+  // (S = H_rr, the damping is passed to the solver as a diagonal shift).
+  const BlockSymmetricMatrix& schurMatrix() const { return s_; }
   // Fraction of S's full matrix in its pattern (1 if dense).
   double schurFill() const { return s_.upperFill(); }
 
@@ -119,6 +121,7 @@ class NormalEquations {
   std::vector<double> h_er_;   // per (e, r): n_e x n_r column-major
   std::vector<double> a_inv_;  // per e: damped inverse of the last solve
   Eigen::VectorXd b_;
+  Eigen::VectorXd shift_;      // damping of the last solveDamped without eliminated blocks
   std::vector<double> saved_rr_, saved_ee_, saved_er_;
   Eigen::VectorXd saved_b_;
 };

@@ -11,4 +11,5 @@ balins_add_test(test_solver
     test_marginalization.cpp
     test_robust_loss_assembly.cpp
     test_bench_factors.cpp
+    test_dense_assembly.cpp
   LIBS balins_solver)
