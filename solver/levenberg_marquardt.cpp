@@ -126,6 +126,7 @@ SolverSummary Solver::solve(Problem& problem) {
 
   double lambda = options_.initial_lambda;
   double nu = 2.0;
+  bool exact_curvature = false;  // see SolverOptions::exact_robust_curvature_below
   Eigen::VectorXd dx;
   TerminationReason reason = TerminationReason::kMaxIterations;
   const std::vector<ParameterBlock*>& blocks = eq.orderedBlocks();
@@ -157,6 +158,7 @@ SolverSummary Solver::solve(Problem& problem) {
       eq.applyStep(dx);
       eq.saveLinearization();
       relinearized = true;
+      eq.setFullTriggs(options_.full_triggs || exact_curvature);
       t_eval = Clock::now();
       step_ok = eq.linearize(options_.num_threads, &new_cost);
       summary.time_evaluate_s += secondsSince(t_eval);
@@ -183,6 +185,11 @@ SolverSummary Solver::solve(Problem& problem) {
         reason = TerminationReason::kFunctionTolerance;
         break;
       }
+      if (!exact_curvature && old_cost - cost < options_.exact_robust_curvature_below * old_cost) {
+        // The next trial point is linearized with the exact robust curvature.
+        exact_curvature = true;
+        summary.exact_curvature_from_iteration = iter + 2;
+      }
     } else {
       // Reject: values and the linearization at x come back.
       if (relinearized) {
@@ -196,6 +203,14 @@ SolverSummary Solver::solve(Problem& problem) {
       it.time_s = secondsSince(t_iter);
       summary.iteration_log.push_back(it);
       ++summary.iterations;
+      // A rejected trial whose cost differs from F by no more than the
+      // function tolerance also ends the solve (as Ceres tests every
+      // candidate): at the minimum the trial costs differ from F by
+      // round-off only, and more damping cannot make them lower.
+      if (step_ok && std::isfinite(new_cost) && std::abs(actual_change) <= options_.function_tolerance * cost) {
+        reason = TerminationReason::kFunctionTolerance;
+        break;
+      }
       if (lambda > options_.max_lambda) {
         reason = TerminationReason::kLambdaTooLarge;
         break;

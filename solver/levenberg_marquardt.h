@@ -13,7 +13,8 @@
 //   5. rho > 0: accept, lambda *= max(1/3, 1 - (2 rho - 1)^3), nu = 2 (Nielsen);
 //      otherwise (or a non-finite / failed step) reject: restore the values,
 //      lambda *= nu, nu *= 2.
-// Stops on: |dF| <= function_tolerance * F, max |g| <= gradient_tolerance,
+// Stops on: |dF| <= function_tolerance * F for a trial step, accepted or not
+// (Ceres tests every candidate the same way), max |g| <= gradient_tolerance,
 // |dx| <= parameter_tolerance * (|x| + parameter_tolerance), max_iterations,
 // lambda > max_lambda, or a failed first evaluation.
 #pragma once
@@ -36,7 +37,7 @@ enum class LinearSolverType {
 
 struct SolverOptions {
   int max_iterations = 50;               // LM iterations (accepted + rejected)
-  double function_tolerance = 1e-10;     // stop when |F_old - F_new| <= tol * F_old on an accepted step
+  double function_tolerance = 1e-10;     // stop when |F_old - F_trial| <= tol * F_old (any trial step)
   double gradient_tolerance = 1e-12;     // stop when max_i |g_i| <= tol (g = J^T r in tangent space)
   double parameter_tolerance = 1e-10;    // stop when |dx| <= tol * (|x| + tol)
   double initial_lambda = 1e-4;          // initial damping factor
@@ -48,6 +49,17 @@ struct SolverOptions {
   double dense_min_fill = 0.25;          // ... or when the reduced matrix is at least this full
   int num_threads = 1;                   // assembly threads (std::thread; 1 = no threads)
   bool full_triggs = false;              // Triggs correction also where rho'' < 0 (normal_equations.h)
+  // Switch to the full Triggs correction (the exact Gauss-Newton curvature of
+  // the robust cost) once an accepted step lowers the cost by less than this
+  // fraction; 0 = never (the default). Why: the first-order weight
+  // sqrt(rho') J (Ceres' choice, the default here) over-states the curvature
+  // of residuals in a loss's outer zone (Huber's linear zone has none along
+  // r), so near the minimum LM converges only linearly (about 0.4 per
+  // iteration on bench_solver's window: 18 iterations to 1e-12); the full
+  // correction from the start removes that curvature while the outer-zone
+  // set is still changing and needs many damped steps (26). Switching once
+  // the steps become small keeps the robust start and ends Newton-like.
+  double exact_robust_curvature_below = 0.0;
   bool verbose = false;                  // print one summary row per iteration to stdout
 };
 
@@ -89,6 +101,9 @@ struct SolverSummary {
   int num_residuals = 0;
   int reduced_size = 0;            // unknowns of the reduced (Schur) system
   int num_threads = 1;
+  // First iteration linearized with the full Triggs correction after the
+  // SolverOptions::exact_robust_curvature_below switch (0: no switch).
+  int exact_curvature_from_iteration = 0;
   // Time per phase (s).
   double time_structure_s = 0.0;   // pattern, ordering, symbolic analysis
   double time_evaluate_s = 0.0;    // factor evaluation, cost and Hessian assembly (trial points included)
