@@ -52,11 +52,14 @@ struct Tolerances {
 #endif
 
 bool g_full_triggs = false;
+double g_exact_curvature_below = 0.0;  // --exact-curvature-below X
+bool g_run_ceres = true;  // --no-ceres: balins only (profiling)
 LinearSolverType g_window_solver = LinearSolverType::kDense;
 
 SolverOptions balinsOptions(const Tolerances& tol, LinearSolverType type) {
   SolverOptions o;
   o.full_triggs = g_full_triggs;
+  o.exact_robust_curvature_below = g_exact_curvature_below;
   o.max_iterations = tol.max_iterations;
   o.function_tolerance = tol.function_tolerance;
   o.gradient_tolerance = tol.gradient_tolerance;
@@ -159,6 +162,7 @@ void printHelp() {
       "  --only a|b   run one problem family only\n"
       "  --repeats N  timed repetitions of the window problem (default 20, quick 5); the batch runs 3 (quick 1)\n"
       "  --window-cholmod  balins: CHOLMOD instead of dense LLT on problem (a)\n"
+      "  --no-ceres   balins only (for profiling; no ratios)\n"
       "  --full-triggs  balins: Triggs correction also where rho'' < 0 (SolverOptions::full_triggs)\n"
       "  --verbose    print the full balins summary table of one solve of each problem\n"
       "\n"
@@ -190,6 +194,10 @@ int main(int argc, char** argv) {
       run_b = which == "b";
     } else if (!std::strcmp(argv[i], "--window-cholmod")) {
       g_window_solver = LinearSolverType::kCholmod;
+    } else if (!std::strcmp(argv[i], "--exact-curvature-below") && i + 1 < argc) {
+      g_exact_curvature_below = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--no-ceres")) {
+      g_run_ceres = false;
     } else if (!std::strcmp(argv[i], "--full-triggs")) {
       g_full_triggs = true;
     } else if (!std::strcmp(argv[i], "--verbose")) {
@@ -233,7 +241,7 @@ int main(int argc, char** argv) {
       last = balinsWindow(w, tol);
       t_balins.push_back(last.time_s);
 #ifdef BALINS_BENCH_CERES
-      for (int sparse = 0; sparse < 2; ++sparse) {
+      for (int sparse = 0; sparse < 2 && g_run_ceres; ++sparse) {
         peer[sparse] = ceresSolveWindow(w, tol, sparse == 1);
         t_ceres[sparse].push_back(peer[sparse].time_s);
       }
@@ -245,9 +253,14 @@ int main(int argc, char** argv) {
     std::printf("  %-34s min %9.3f ms  median %9.3f ms  %3d iterations  final cost %.10e  (%s)\n",
                 ("balins (" + last.summary.linear_solver + ")").c_str(), minimum(t_balins) * 1e3,
                 median(t_balins) * 1e3, last.iterations, last.final_cost, toString(last.summary.termination));
+    std::printf("    phases of the last solve (wall time, SolverSummary): structure %.2f ms, evaluate+assemble %.2f ms, "
+                "Schur+damping %.2f ms, linear solve %.2f ms, total %.2f ms\n",
+                last.summary.time_structure_s * 1e3, last.summary.time_evaluate_s * 1e3,
+                last.summary.time_schur_s * 1e3, last.summary.time_linear_solve_s * 1e3,
+                last.summary.time_total_s * 1e3);
     if (verbose) std::printf("%s\n", last.summary.report().c_str());
 #ifdef BALINS_BENCH_CERES
-    for (int sparse = 0; sparse < 2; ++sparse) {
+    for (int sparse = 0; sparse < 2 && g_run_ceres; ++sparse) {
       const PeerResult& pr = peer[sparse];
       const double rel = std::abs(pr.final_cost - last.final_cost) / std::max(last.final_cost, 1e-300);
       std::printf("  %-34s min %9.3f ms  median %9.3f ms  %3d iterations  final cost %.10e\n",
@@ -275,8 +288,10 @@ int main(int argc, char** argv) {
       last = balinsBatch(b, tol, type);
       t_balins.push_back(last.time_s);
 #ifdef BALINS_BENCH_CERES
-      pr = ceresSolveBatch(b, tol);
-      t_ceres.push_back(pr.time_s);
+      if (g_run_ceres) {
+        pr = ceresSolveBatch(b, tol);
+        t_ceres.push_back(pr.time_s);
+      }
 #endif
     }
     std::printf("\n(b) batch: %d poses, %d landmarks eliminated by Schur, %zu observations, %zu odometry; reduced "
@@ -293,6 +308,7 @@ int main(int argc, char** argv) {
                 last.summary.time_cost_s * 1e3);
     if (verbose) std::printf("%s\n", last.summary.report().c_str());
 #ifdef BALINS_BENCH_CERES
+    if (!g_run_ceres) return 0;
     const double rel = std::abs(pr.final_cost - last.final_cost) / std::max(last.final_cost, 1e-300);
     std::printf("  %-34s min %9.3f ms  median %9.3f ms  %3d iterations  final cost %.10e\n",
                 ("ceres (" + pr.solver + ")").c_str(), minimum(t_ceres) * 1e3, median(t_ceres) * 1e3, pr.iterations,
