@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <utility>
 #include <random>
 
 #include "lidar/f2f_association.h"
@@ -217,6 +219,118 @@ TEST_CASE("F2F association gives the same result on several threads", "[lidar][a
     REQUIRE(one.associations[i].query == three.associations[i].query);
     REQUIRE(one.associations[i].keyframe == three.associations[i].keyframe);
     REQUIRE(one.associations[i].point_distance == three.associations[i].point_distance);
+  }
+}
+
+TEST_CASE("F2F association equals a brute-force reference, queries beyond the gate included", "[lidar][association]") {
+  // The kd-tree search (float coordinates, points in leaf order, its own walk
+  // of nanoflann's tree) must give exactly the associations of an exhaustive
+  // search in double: same (query, keyframe) pairs, same neighbours in the
+  // same order, same planes, the same rejection counts.
+  RoomWindow w = makeRoomWindow(4, 8000, 400, 0.005, 11);
+  // Queries moved out of the room through the nearest wall, by offsets
+  // around the sqrt(5) m gate: up to 2.24 m some map points of that wall
+  // are within the gate (fewer the farther out), beyond it none.
+  const std::size_t inside = w.query_r.size();
+  const double offsets[] = {0.3, 1.0, 2.0, 2.15, 2.2, 2.3, 3.0, 10.0};
+  for (std::size_t i = 0; i < inside; i += 7) {
+    const Eigen::Vector3d q_w = w.newestPose() * w.query_r[i];
+    const Plane wall = w.room.nearestPlane(q_w);  // n points into the room
+    const double offset = offsets[(i / 7) % 8];
+    w.query_r.push_back(w.newestPose().inverse() * (q_w - (wall.distance(q_w) + offset) * wall.n));
+  }
+  const auto keyframes = w.keyframes();
+  const F2FAssociationOptions o;
+  const F2FResult f2f = associateFrameToFrame(w.query_r, w.newestPose(), keyframes, o);
+
+  F2FStats ref;
+  ref.queries = w.query_r.size();
+  std::vector<F2FAssociation> expected;
+  for (std::size_t qi = 0; qi < w.query_r.size(); ++qi) {
+    for (std::size_t k = 0; k < keyframes.size(); ++k) {
+      ++ref.attempts;
+      const Eigen::Vector3d q_k = keyframes[k].T_w_r.inverse() * w.newestPose() * w.query_r[qi];
+      const std::vector<Eigen::Vector3d>& pts = keyframes[k].map->points();
+      std::vector<std::pair<double, std::size_t>> all;
+      for (std::size_t j = 0; j < pts.size(); ++j) all.emplace_back((pts[j] - q_k).squaredNorm(), j);
+      std::partial_sort(all.begin(), all.begin() + 5, all.end());
+      if (!(all[4].first < o.max_neighbor_distance * o.max_neighbor_distance)) {
+        ++ref.too_few_neighbors;
+        continue;
+      }
+      F2FAssociation a;
+      a.query = static_cast<int>(qi);
+      a.keyframe = keyframes[k].id;
+      a.num_neighbors = 5;
+      for (int j = 0; j < 5; ++j) {
+        a.neighbors_r[j] = pts[all[j].second];
+        a.neighbor_distances[j] = std::sqrt(all[j].first);
+      }
+      const PlaneFitResult fit =
+          fitPlane(a.neighbors_r.data(), 5, PlaneFitMethod::kAlgebraic, Eigen::Vector3d::Zero(), o.plane_fit);
+      if (!fit.ok()) {
+        ++ref.degenerate_plane;
+        continue;
+      }
+      bool thin = true;
+      for (int j = 0; j < 5; ++j) {
+        thin = thin && std::abs(fit.plane.distance(a.neighbors_r[j])) <= o.max_neighbor_plane_distance;
+      }
+      if (!thin) {
+        ++ref.thick_plane;
+        continue;
+      }
+      a.point_distance = fit.plane.distance(q_k);
+      if (!(std::abs(a.point_distance) < o.max_point_distance)) {
+        ++ref.point_too_far;
+        continue;
+      }
+      if (!(std::abs(a.point_distance) < o.max_distance_over_sqrt_range * std::sqrt(w.query_r[qi].norm()))) {
+        ++ref.range_check;
+        continue;
+      }
+      a.plane_r = fit.plane;
+      a.plane_thickness = fit.thickness;
+      expected.push_back(a);
+      ++ref.accepted;
+    }
+  }
+  INFO(f2f.stats.summary());
+  INFO("reference " << ref.summary());
+  // The scene exercises every branch that matters here: far queries without
+  // neighbours, queries outside the room with neighbours but too far from
+  // their plane, and accepted ones.
+  REQUIRE(ref.too_few_neighbors > 50);
+  REQUIRE(ref.point_too_far + ref.range_check > 20);
+  REQUIRE(ref.accepted > 1000);
+  CHECK(f2f.stats.attempts == ref.attempts);
+  CHECK(f2f.stats.too_few_neighbors == ref.too_few_neighbors);
+  CHECK(f2f.stats.degenerate_plane == ref.degenerate_plane);
+  CHECK(f2f.stats.thick_plane == ref.thick_plane);
+  CHECK(f2f.stats.point_too_far == ref.point_too_far);
+  CHECK(f2f.stats.range_check == ref.range_check);
+  REQUIRE(f2f.associations.size() == expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const F2FAssociation& a = f2f.associations[i];
+    const F2FAssociation& e = expected[i];
+    REQUIRE(a.query == e.query);
+    REQUIRE(a.keyframe == e.keyframe);
+    for (int j = 0; j < 5; ++j) {
+      // The same map points (bit for bit: both are copies of points()), the
+      // same distances up to the rounding of the two formulas.
+      REQUIRE(a.neighbors_r[j] == e.neighbors_r[j]);
+      REQUIRE(a.neighbor_distances[j] == Approx(e.neighbor_distances[j]).epsilon(1e-12));
+    }
+    // Same neighbours in the same order into the same fit: the same plane.
+    REQUIRE(a.plane_r.n == e.plane_r.n);
+    REQUIRE(a.plane_r.d == e.plane_r.d);
+    REQUIRE(a.point_distance == e.point_distance);
+    REQUIRE(a.plane_thickness == e.plane_thickness);
+  }
+  for (std::size_t qi = 0; qi < w.query_r.size(); ++qi) {
+    for (std::size_t i = f2f.query_begin[qi]; i < f2f.query_begin[qi + 1]; ++i) {
+      REQUIRE(f2f.associations[i].query == static_cast<int>(qi));
+    }
   }
 }
 
