@@ -47,7 +47,7 @@ double threadCpuMs() {
 
 // Median over repetitions of the thread CPU time; the median wall time of
 // the same runs is added to *wall_ms_sum (printed as a load indicator).
-double wall_ms_sum = 0.0, cpu_ms_sum = 0.0;
+double wall_ms_sum = 0.0, cpu_ms_sum = 0.0, last_wall_ms = 0.0;
 double medianMs(int repetitions, const std::function<void()>& work) {
   std::vector<double> cpu, wall;
   for (int r = 0; r < repetitions; ++r) {
@@ -59,7 +59,8 @@ double medianMs(int repetitions, const std::function<void()>& work) {
   }
   std::sort(cpu.begin(), cpu.end());
   std::sort(wall.begin(), wall.end());
-  wall_ms_sum += wall[wall.size() / 2];
+  last_wall_ms = wall[wall.size() / 2];
+  wall_ms_sum += last_wall_ms;
   cpu_ms_sum += cpu[cpu.size() / 2];
   return cpu[cpu.size() / 2];
 }
@@ -149,6 +150,7 @@ int main(int argc, char** argv) {
   }
   std::vector<Eigen::Vector3d> query;
   const double query_ms = medianMs(repetitions, [&] { query = selectQueryPoints(newest); });
+  const double query_wall_ms = last_wall_ms;
 
   std::vector<F2FKeyframe> keyframes;
   for (int k = 0; k < num_maps; ++k) keyframes.push_back({k, &maps[k], T_w_r[k]});
@@ -157,6 +159,7 @@ int main(int argc, char** argv) {
   // ---- stages -------------------------------------------------------------------
   F2FResult f2f;
   const double f2f_ms = medianMs(repetitions, [&] { f2f = associateFrameToFrame(query, T_w_r.back(), keyframes); });
+  const double f2f_wall_ms = last_wall_ms;
 
   // The same on 2 threads (keyframes split): wall time, meaningful only on an idle machine.
   F2FAssociationOptions two_threads;
@@ -176,6 +179,7 @@ int main(int argc, char** argv) {
       for (const auto& q : query) found_total += maps[k].nearest(T * q, 5, std::sqrt(5.0), idx, d2);
     }
   });
+  const double knn_wall_ms = last_wall_ms;
   // Baseline: stock nanoflann KNNResultSet (search radius starts at infinity).
   std::vector<StockAdaptor> adaptors;
   for (int k = 0; k < num_maps; ++k) adaptors.push_back({&maps[k].points()});
@@ -206,6 +210,7 @@ int main(int argc, char** argv) {
     sp_stats = SamePlaneStats{};
     measurements = associateSamePlanePoints(f2f, query, newest_id, T_w_r.back(), keyframes, {}, &sp_stats);
   });
+  const double same_plane_wall_ms = last_wall_ms;
 
   std::vector<std::unique_ptr<PlanePointBaFactor>> factors;
   const double factor_ms = medianMs(repetitions, [&] {
@@ -214,6 +219,7 @@ int main(int argc, char** argv) {
       factors.push_back(makePlanePointBaFactor(m, std::vector<KeyframeMotion>(m.points.size())));
     }
   });
+  const double factor_wall_ms = last_wall_ms;
 
   // One evaluation of every factor with Jacobians (what one LM iteration pays).
   std::vector<std::vector<double>> pose_values;
@@ -256,6 +262,7 @@ int main(int argc, char** argv) {
   const double eval_exact_ms = evaluateAll(BaJacobian::kWithPlaneTerms);
 
   const double total_ms = query_ms + f2f_ms + same_plane_ms + factor_ms;
+  const double total_wall_ms = query_wall_ms + f2f_wall_ms + same_plane_wall_ms + factor_wall_ms;
   std::printf("bench_association: one keyframe, single thread, median of %d runs, thread CPU time\n", repetitions);
   std::printf("  (all stages: CPU %.1f ms, wall %.1f ms: wall/CPU = %.2f shows the load of the machine)\n", cpu_ms_sum,
               wall_ms_sum, wall_ms_sum / cpu_ms_sum);
@@ -264,14 +271,17 @@ int main(int argc, char** argv) {
   std::printf("  query points: %zu (every 10th of %zu, voxel 0.5 m)\n", query.size(), newest.points.size());
   std::printf("  F2F: %s\n", f2f.stats.summary().c_str());
   std::printf("  %s\n", sp_stats.summary().c_str());
-  std::printf("  stage                                   time [ms]\n");
-  std::printf("  query points (decimate + voxel)         %8.3f\n", query_ms);
-  std::printf("  F2F association (10 maps)               %8.3f\n", f2f_ms);
-  std::printf("    of which bounded 5-NN search          %8.3f   (%zu neighbours found)\n", knn_ms, found_total);
-  std::printf("    on 2 threads (wall time)              %8.3f\n", f2f_two_threads_wall_ms);
-  std::printf("  same-plane association + covariance     %8.3f\n", same_plane_ms);
-  std::printf("  BA factor construction (%zu factors)    %8.3f\n", measurements.size(), factor_ms);
-  std::printf("  TOTAL association                       %8.3f   (target < 10 ms)\n", total_ms);
+  std::printf("  stage                                    CPU [ms]  wall [ms]\n");
+  std::printf("  query points (decimate + voxel)         %8.3f   %8.3f\n", query_ms, query_wall_ms);
+  std::printf("  F2F association (10 maps)               %8.3f   %8.3f\n", f2f_ms, f2f_wall_ms);
+  std::printf("    of which bounded 5-NN search          %8.3f   %8.3f   (%zu neighbours found)\n", knn_ms,
+              knn_wall_ms, found_total);
+  std::printf("    on 2 threads                                     %8.3f\n", f2f_two_threads_wall_ms);
+  std::printf("  same-plane association + covariance     %8.3f   %8.3f\n", same_plane_ms, same_plane_wall_ms);
+  std::printf("  BA factor construction (%zu factors)    %8.3f   %8.3f\n", measurements.size(), factor_ms,
+              factor_wall_ms);
+  std::printf("  TOTAL association                       %8.3f   %8.3f   (target < 10 ms CPU)\n", total_ms,
+              total_wall_ms);
   std::printf("  baseline: stock nanoflann 5-NN search   %8.3f   (bounded/stock = %.2f)\n", stock_ms,
               knn_ms / stock_ms);
   std::printf("  not part of the association:\n");
