@@ -4,7 +4,14 @@
 //   1. linearize: H = sum J^T W J, b = -sum J^T W r over all factors (robust
 //      losses through the Triggs correction, fixed blocks dropped), into a
 //      block-sparse symmetric matrix whose pattern is built once per
-//      structure change;
+//      structure change. Small reduced systems (kAutomatic: up to
+//      dense_max_size unknowns, or a Schur fill >= dense_min_fill; kDense
+//      always) use the dense layout instead: one n x n column-major array
+//      whose upper triangle the factors write straight into from their
+//      blocks' offsets (a scalar residual as column axpys of its single
+//      Jacobian row), factored by an in-place LLT with the damping passed as
+//      a diagonal shift. A BA-LINS window (172 unknowns, ~300 factors over
+//      5-11 states) is effectively dense, so this is its path;
 //   2. damp: H_ii += lambda * clamp(H_ii, min_diagonal, max_diagonal);
 //   3. eliminate the blocks marked `eliminated` by Schur complement, solve the
 //      reduced system (dense LLT / LDLT fallback, or CHOLMOD), back-substitute;

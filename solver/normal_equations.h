@@ -14,6 +14,11 @@
 //   S dx_r = rhs,   dx_e = A_e^-1 (b_e - H_er,e dx_r)        (back-substitution)
 // S's pattern (H_rr's plus the fill of every e's pair of reduced blocks) is
 // built once in build(); linearize() and solveDamped() only write values.
+// Dense reduced layout (dense_reduced): H_rr is one n x n column-major array;
+// a factor's reduced pairs go to H(off_lo, off_hi) computed from its slots'
+// offsets (no per-pair table; pairs touching an eliminated block keep the
+// table). Without eliminated blocks S is H_rr itself and solveDamped() hands
+// the damping to the solver as a diagonal shift (no copy of H_rr).
 //
 // Triggs correction (Triggs et al., "Bundle adjustment - a modern synthesis",
 // sec. 4.3): for cost 1/2 rho(s), s = |r|^2, the exact gradient is

@@ -4,6 +4,9 @@
 //
 //   bench_solver            full sizes: (a) window 11 states / 300 factors,
 //                           (b) batch 2,000 poses / 50,000 landmarks
+// (a) runs balins twice: with the default SolverOptions and with the switch
+// to the exact robust curvature (exact_robust_curvature_below, 1e-3 here);
+// both must end at the Ceres cost (relative difference < 1e-6).
 //   bench_solver --quick    (a) as above, (b) 200 poses / 5,000 landmarks, few repeats
 #include <algorithm>
 #include <chrono>
@@ -52,14 +55,15 @@ struct Tolerances {
 #endif
 
 bool g_full_triggs = false;
-double g_exact_curvature_below = 0.0;  // --exact-curvature-below X
+// --exact-curvature-below X: the second balins variant of problem (a); 0 runs
+// the default options only.
+double g_exact_curvature_below = 1e-3;
 bool g_run_ceres = true;  // --no-ceres: balins only (profiling)
 LinearSolverType g_window_solver = LinearSolverType::kDense;
 
 SolverOptions balinsOptions(const Tolerances& tol, LinearSolverType type) {
   SolverOptions o;
   o.full_triggs = g_full_triggs;
-  o.exact_robust_curvature_below = g_exact_curvature_below;
   o.max_iterations = tol.max_iterations;
   o.function_tolerance = tol.function_tolerance;
   o.gradient_tolerance = tol.gradient_tolerance;
@@ -77,7 +81,7 @@ struct Run {
 };
 
 // Setup (blocks + factors) and solve, timed together.
-Run balinsWindow(const WindowProblem& w, const Tolerances& tol) {
+Run balinsWindow(const WindowProblem& w, const Tolerances& tol, double exact_curvature_below) {
   const double t0 = cpuSeconds();
   Problem problem;
   std::vector<ParameterBlock*> poses, sb;
@@ -108,7 +112,9 @@ Run balinsWindow(const WindowProblem& w, const Tolerances& tol) {
   problem.addFactor(std::make_shared<BenchFactor<DensePriorData, densePriorEvaluate>>(
                         w.prior, 22, std::vector<int>{6, 9, 6, 1}, "dense_prior"),
                     {poses[0], sb[0], ext, td});
-  Solver solver(balinsOptions(tol, g_window_solver));
+  SolverOptions options = balinsOptions(tol, g_window_solver);
+  options.exact_robust_curvature_below = exact_curvature_below;
+  Solver solver(options);
   Run r;
   r.summary = solver.solve(problem);
   r.time_s = cpuSeconds() - t0;
@@ -162,6 +168,8 @@ void printHelp() {
       "  --only a|b   run one problem family only\n"
       "  --repeats N  timed repetitions of the window problem (default 20, quick 5); the batch runs 3 (quick 1)\n"
       "  --window-cholmod  balins: CHOLMOD instead of dense LLT on problem (a)\n"
+      "  --exact-curvature-below X  (a): also run balins with SolverOptions::exact_robust_curvature_below = X\n"
+      "               (default 1e-3; 0: default options only)\n"
       "  --no-ceres   balins only (for profiling; no ratios)\n"
       "  --full-triggs  balins: Triggs correction also where rho'' < 0 (SolverOptions::full_triggs)\n"
       "  --verbose    print the full balins summary table of one solve of each problem\n"
@@ -231,15 +239,20 @@ int main(int argc, char** argv) {
   // printed next to it.
   if (run_a) {
     const WindowProblem w = makeWindowProblem(1);
-    std::vector<double> t_balins;
-    Run last;
+    // balins variants: [0] default SolverOptions, [1] with the switch to the
+    // exact robust curvature (SolverOptions::exact_robust_curvature_below).
+    const int num_variants = g_exact_curvature_below > 0.0 ? 2 : 1;
+    std::vector<double> t_balins[2];
+    Run last[2];
 #ifdef BALINS_BENCH_CERES
     std::vector<double> t_ceres[2];
     PeerResult peer[2];
 #endif
     for (int k = 0; k < repeats; ++k) {
-      last = balinsWindow(w, tol);
-      t_balins.push_back(last.time_s);
+      for (int v = 0; v < num_variants; ++v) {
+        last[v] = balinsWindow(w, tol, v == 1 ? g_exact_curvature_below : 0.0);
+        t_balins[v].push_back(last[v].time_s);
+      }
 #ifdef BALINS_BENCH_CERES
       for (int sparse = 0; sparse < 2 && g_run_ceres; ++sparse) {
         peer[sparse] = ceresSolveWindow(w, tol, sparse == 1);
@@ -249,27 +262,42 @@ int main(int argc, char** argv) {
     }
     std::printf("\n(a) sliding window: 11 states x 15 + extrinsic 6 + time delay 1 = %d unknowns, %zu plane-point,"
                 " %zu preintegration, 1 dense prior; %d repeats\n",
-                last.summary.reduced_size, w.planes.size(), w.imu.size(), repeats);
-    std::printf("  %-34s min %9.3f ms  median %9.3f ms  %3d iterations  final cost %.10e  (%s)\n",
-                ("balins (" + last.summary.linear_solver + ")").c_str(), minimum(t_balins) * 1e3,
-                median(t_balins) * 1e3, last.iterations, last.final_cost, toString(last.summary.termination));
-    std::printf("    phases of the last solve (wall time, SolverSummary): structure %.2f ms, evaluate+assemble %.2f ms, "
-                "Schur+damping %.2f ms, linear solve %.2f ms, total %.2f ms\n",
-                last.summary.time_structure_s * 1e3, last.summary.time_evaluate_s * 1e3,
-                last.summary.time_schur_s * 1e3, last.summary.time_linear_solve_s * 1e3,
-                last.summary.time_total_s * 1e3);
-    if (verbose) std::printf("%s\n", last.summary.report().c_str());
+                last[0].summary.reduced_size, w.planes.size(), w.imu.size(), repeats);
+    for (int v = 0; v < num_variants; ++v) {
+      char label[96];
+      if (v == 0) {
+        std::snprintf(label, sizeof label, "balins (%s, default options)", last[v].summary.linear_solver.c_str());
+      } else {
+        std::snprintf(label, sizeof label, "balins (%s, exact curvature < %g)", last[v].summary.linear_solver.c_str(),
+                      g_exact_curvature_below);
+      }
+      std::printf("  %-40s min %9.3f ms  median %9.3f ms  %3d iterations  final cost %.10e  (%s)\n", label,
+                  minimum(t_balins[v]) * 1e3, median(t_balins[v]) * 1e3, last[v].iterations, last[v].final_cost,
+                  toString(last[v].summary.termination));
+      const SolverSummary& su = last[v].summary;
+      std::printf("    phases of the last solve (wall time, SolverSummary): structure %.2f ms, evaluate+assemble %.2f "
+                  "ms, Schur+damping %.2f ms, linear solve %.2f ms, total %.2f ms%s\n",
+                  su.time_structure_s * 1e3, su.time_evaluate_s * 1e3, su.time_schur_s * 1e3,
+                  su.time_linear_solve_s * 1e3, su.time_total_s * 1e3,
+                  su.exact_curvature_from_iteration > 0
+                      ? ("; exact curvature from iteration " + std::to_string(su.exact_curvature_from_iteration)).c_str()
+                      : "");
+      if (verbose) std::printf("%s\n", su.report().c_str());
+    }
 #ifdef BALINS_BENCH_CERES
     for (int sparse = 0; sparse < 2 && g_run_ceres; ++sparse) {
       const PeerResult& pr = peer[sparse];
-      const double rel = std::abs(pr.final_cost - last.final_cost) / std::max(last.final_cost, 1e-300);
-      std::printf("  %-34s min %9.3f ms  median %9.3f ms  %3d iterations  final cost %.10e\n",
+      std::printf("  %-40s min %9.3f ms  median %9.3f ms  %3d iterations  final cost %.10e\n",
                   ("ceres (" + pr.solver + ")").c_str(), minimum(t_ceres[sparse]) * 1e3,
                   median(t_ceres[sparse]) * 1e3, pr.iterations, pr.final_cost);
-      std::printf("    balins/ceres time: min %.3f (ceres takes %.2fx), median %.3f; final cost relative difference "
-                  "%.2e %s\n",
-                  minimum(t_balins) / minimum(t_ceres[sparse]), minimum(t_ceres[sparse]) / minimum(t_balins),
-                  median(t_balins) / median(t_ceres[sparse]), rel, rel < 1e-6 ? "(same cost)" : "(DIFFERENT COST)");
+      for (int v = 0; v < num_variants; ++v) {
+        const double rel = std::abs(pr.final_cost - last[v].final_cost) / std::max(last[v].final_cost, 1e-300);
+        std::printf("    balins[%s]/ceres time: min %.3f (ceres takes %.2fx), median %.3f; final cost relative "
+                    "difference %.2e %s\n",
+                    v == 0 ? "default" : "exact curvature", minimum(t_balins[v]) / minimum(t_ceres[sparse]),
+                    minimum(t_ceres[sparse]) / minimum(t_balins[v]), median(t_balins[v]) / median(t_ceres[sparse]),
+                    rel, rel < 1e-6 ? "(same cost)" : "(DIFFERENT COST)");
+      }
     }
 #endif
   }
