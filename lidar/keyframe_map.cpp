@@ -231,6 +231,9 @@ int KeyframeMap::nearest(const Eigen::Vector3d& q, int k, double max_distance, i
     if (qf[a] > box[a].high) dists[a] = (qf[a] - box[a].high) * (qf[a] - box[a].high);
     mindistsq += dists[a];
   }
+  // A query farther than the gate from the map's bounding box has no
+  // neighbour: skip the walk (which always descends to one leaf).
+  if (mindistsq > result.worstDist()) return 0;
   const KdWalk walk{index_->adaptor.points.data(), qf.data(), &result};
   walk.visit(index_->tree.root_node, mindistsq, dists);
 #else
