@@ -19,19 +19,24 @@ std::vector<int> prefixOffsets(const std::vector<int>& sizes, int* total) {
 
 }  // namespace
 
-void BlockSymmetricMatrix::initDense(const std::vector<int>& sizes) {
+void BlockSymmetricMatrix::initDense(const std::vector<int>& sizes, bool allocate_values) {
   dense_ = true;
   sizes_ = sizes;
   offsets_ = prefixOffsets(sizes_, &size_);
   rows_of_col_.clear();
   offsets_of_col_.clear();
   value_count_ = static_cast<std::size_t>(size_) * size_;
-  values_.assign(value_count_, 0.0);
+  if (allocate_values) {
+    values_.assign(value_count_, 0.0);
+  } else {
+    std::vector<double>().swap(values_);
+  }
   diagonal_index_.resize(size_);
   for (int t = 0; t < size_; ++t) diagonal_index_[t] = static_cast<long>(t) * size_ + t;
 }
 
-void BlockSymmetricMatrix::initSparse(const std::vector<int>& sizes, std::vector<std::vector<int>> rows_of_col) {
+void BlockSymmetricMatrix::initSparse(const std::vector<int>& sizes, std::vector<std::vector<int>> rows_of_col,
+                                      bool allocate_values) {
   dense_ = false;
   sizes_ = sizes;
   offsets_ = prefixOffsets(sizes_, &size_);
@@ -51,7 +56,11 @@ void BlockSymmetricMatrix::initSparse(const std::vector<int>& sizes, std::vector
     }
   }
   value_count_ = static_cast<std::size_t>(acc);
-  values_.assign(value_count_, 0.0);
+  if (allocate_values) {
+    values_.assign(value_count_, 0.0);
+  } else {
+    std::vector<double>().swap(values_);
+  }
   diagonal_index_.resize(size_);
   for (std::size_t j = 0; j < sizes_.size(); ++j) {
     const long base = blockValueOffset(static_cast<int>(j), static_cast<int>(j));

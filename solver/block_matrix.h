@@ -19,11 +19,13 @@ namespace balins {
 
 class BlockSymmetricMatrix {
  public:
-  // Dense layout over blocks of the given sizes.
-  void initDense(const std::vector<int>& sizes);
+  // Dense layout over blocks of the given sizes. allocate_values = false
+  // builds the pattern only (values() empty until resizeValues()).
+  void initDense(const std::vector<int>& sizes, bool allocate_values = true);
   // Sparse layout: rows_of_col[j] lists the block rows i <= j present in
   // block column j (need not be sorted or unique; j itself is always added).
-  void initSparse(const std::vector<int>& sizes, std::vector<std::vector<int>> rows_of_col);
+  void initSparse(const std::vector<int>& sizes, std::vector<std::vector<int>> rows_of_col,
+                  bool allocate_values = true);
 
   bool isDense() const { return dense_; }
   int numBlocks() const { return static_cast<int>(sizes_.size()); }
@@ -46,9 +48,6 @@ class BlockSymmetricMatrix {
   // pattern's size after swapping in an empty array.
   void swapValues(std::vector<double>* other) { values_.swap(*other); }
   void resizeValues() { values_.resize(value_count_); }
-  // Frees the value array, keeping the pattern (a matrix used as a pattern
-  // only); resizeValues() brings it back.
-  void releaseValues() { std::vector<double>().swap(values_); }
 
   // Pattern of block column j (sparse layout): rows and value offsets.
   const std::vector<int>& columnRows(int j) const { return rows_of_col_[j]; }

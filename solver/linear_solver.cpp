@@ -54,8 +54,32 @@ class DenseSolver final : public ReducedLinearSolver {
     return x->allFinite();
   }
 
+  bool solveShiftedInPlace(BlockSymmetricMatrix& S, const Eigen::VectorXd& shift, const Eigen::VectorXd& rhs,
+                           Eigen::VectorXd* x) override {
+    if (!S.isDense()) return solveShifted(S, shift, rhs, x);
+    const int n = S.size();
+    Eigen::Map<Eigen::MatrixXd> A(S.values(), n, n);
+    // Lower triangle := upper^T with the shifted diagonal; the diagonal is
+    // kept aside and put back after the in-place LLT has overwritten it.
+    diagonal_ = A.diagonal();
+    A.triangularView<Eigen::StrictlyLower>() = A.transpose();
+    if (shift.size() == n) A.diagonal() += shift;
+    bool ok = false;
+    {
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(A);
+      if (llt.info() == Eigen::Success) {
+        *x = llt.solve(rhs);
+        ok = x->allFinite();
+      }
+    }
+    A.diagonal() = diagonal_;
+    if (ok) return true;
+    return solveShifted(S, shift, rhs, x);  // LDLT fallback from the intact upper triangle
+  }
+
  private:
   Eigen::MatrixXd work_;  // lower triangle: S (+ shift), then L
+  Eigen::VectorXd diagonal_;
   Eigen::LDLT<Eigen::MatrixXd, Eigen::Lower> ldlt_;
 };
 

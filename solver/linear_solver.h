@@ -35,6 +35,16 @@ class ReducedLinearSolver {
   // filling their own factorization storage.
   virtual bool solveShifted(const BlockSymmetricMatrix& S, const Eigen::VectorXd& shift, const Eigen::VectorXd& rhs,
                             Eigen::VectorXd* x);
+  // Same, but the solver may use the storage of S that no reader uses as its
+  // work space: the strictly lower triangle of the dense layout (the
+  // assembly and every reader use the upper triangle; the lower one is
+  // overwritten by the next assembly's zeroing anyway). S's upper triangle
+  // and diagonal are as before on return. Saves the dense solver an n x n
+  // work array. Default: solveShifted().
+  virtual bool solveShiftedInPlace(BlockSymmetricMatrix& S, const Eigen::VectorXd& shift, const Eigen::VectorXd& rhs,
+                                   Eigen::VectorXd* x) {
+    return solveShifted(S, shift, rhs, x);
+  }
 };
 
 std::unique_ptr<ReducedLinearSolver> makeDenseSolver();

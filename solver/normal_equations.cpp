@@ -309,15 +309,16 @@ void NormalEquations::build(const std::vector<const FactorEntry*>& factors,
       if (!dense_reduced)
         for (std::size_t l = k; l < rs.size(); ++l) rows_of_col[rs[l]].push_back(rs[k]);
   }
+  // Without eliminated blocks S is H_rr itself (solveDamped passes the
+  // damping as a shift): s_ keeps only the pattern, saving an n x n array
+  // (fresh pages cost ~0.3 ms per 172 x 172 array on the benchmark machine).
   if (dense_reduced) {
-    s_.initDense(reduced_sizes);
+    s_.initDense(reduced_sizes, num_elim > 0);
   } else {
-    s_.initSparse(reduced_sizes, std::move(rows_of_col));
+    s_.initSparse(reduced_sizes, std::move(rows_of_col), num_elim > 0);
   }
   h_rr_ = s_;
-  // Without eliminated blocks S is H_rr itself (solveDamped passes the
-  // damping as a shift): s_ keeps only the pattern, saving an n x n copy.
-  if (num_elim == 0) s_.releaseValues();
+  h_rr_.resizeValues();
   h_ee_.assign(ee_acc, 0.0);
   a_inv_.assign(ee_acc, 0.0);
   h_er_.assign(er_acc, 0.0);
@@ -571,7 +572,7 @@ bool NormalEquations::solveDamped(double lambda, double min_diag, double max_dia
     for (int t = 0; t < reduced_size_; ++t) shift_[t] = damp(h_rr_.values()[h_rr_.diagonalIndex(t)]);
     dx->resize(total_size_);
     bool ok = true;
-    if (reduced_size_ > 0) ok = solver.solveShifted(h_rr_, shift_, b_, dx);
+    if (reduced_size_ > 0) ok = solver.solveShiftedInPlace(h_rr_, shift_, b_, dx);
     if (time_solve_s) *time_solve_s += secondsSince(t0);
     return ok && dx->allFinite();
   }

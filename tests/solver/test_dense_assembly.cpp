@@ -179,6 +179,7 @@ TEST_CASE("dense assembly: same H, b, cost and step as the block-sparse layout",
           CHECK(relative(H, H_ref) <= 1e-12);
           CHECK(relative(dense.rhs(), b_ref) <= 1e-12);
         }
+        const Eigen::MatrixXd H_dense_before = dense.denseHessian();
         auto solver_dense = makeDenseSolver();
         auto solver_sparse = makeDenseSolver();
         solver_dense->analyze(dense.schurMatrix());
@@ -187,6 +188,13 @@ TEST_CASE("dense assembly: same H, b, cost and step as the block-sparse layout",
         REQUIRE(dense.solveDamped(1e-3, 1e-6, 1e32, *solver_dense, &dx_dense));
         REQUIRE(sparse.solveDamped(1e-3, 1e-6, 1e32, *solver_sparse, &dx_sparse));
         CHECK(relative(dx_dense, dx_sparse) <= 1e-12);
+        // The in-place dense LLT (work space in the unused lower triangle)
+        // leaves H as it was: bit for bit, it only restores what it saved.
+        CHECK((dense.denseHessian() - H_dense_before).norm() == 0.0);
+        // A second solve on the same H (a rejected step) gives the same step.
+        Eigen::VectorXd dx_again;
+        REQUIRE(dense.solveDamped(1e-3, 1e-6, 1e32, *solver_dense, &dx_again));
+        CHECK((dx_again - dx_dense).norm() == 0.0);
         // The step solves the damped system it claims to (the shift path of
         // the solver, no copy of H): (H + lambda D) dx = b.
         Eigen::VectorXd D = H.diagonal().cwiseMax(1e-6);
