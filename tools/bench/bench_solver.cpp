@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -163,7 +164,8 @@ void printHelp() {
   std::printf(
       "bench_solver: time the balins Levenberg-Marquardt solver (Release build).\n"
       "\n"
-      "usage: bench_solver [--quick] [--only a|b] [--repeats N] [--full-triggs] [--verbose] [--help]\n"
+      "usage: bench_solver [--quick] [--only a|b] [--repeats N] [--exact-curvature-below X] [--no-ceres]\n"
+      "                    [--window-cholmod] [--full-triggs] [--verbose] [--help]\n"
       "  --quick      small batch problem (200 poses, 5,000 landmarks) and few repeats: a few seconds\n"
       "  --only a|b   run one problem family only\n"
       "  --repeats N  timed repetitions of the window problem (default 20, quick 5); the batch runs 3 (quick 1)\n"
@@ -203,7 +205,13 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--window-cholmod")) {
       g_window_solver = LinearSolverType::kCholmod;
     } else if (!std::strcmp(argv[i], "--exact-curvature-below") && i + 1 < argc) {
-      g_exact_curvature_below = std::atof(argv[++i]);
+      const char* text = argv[++i];
+      char* end = nullptr;
+      g_exact_curvature_below = std::strtod(text, &end);
+      if (end == text || *end != '\0' || !(g_exact_curvature_below >= 0.0 && g_exact_curvature_below < 1.0)) {
+        std::fprintf(stderr, "bench_solver: --exact-curvature-below needs a number in [0, 1), got '%s'\n", text);
+        return 2;
+      }
     } else if (!std::strcmp(argv[i], "--no-ceres")) {
       g_run_ceres = false;
     } else if (!std::strcmp(argv[i], "--full-triggs")) {
