@@ -419,21 +419,21 @@ bool NormalEquations::Plan::accumulate(const FactorPlan& fp, const Targets& t, S
       Eigen::Map<Eigen::VectorXd>(jac, fp.jacobian_size) *= scale;
     }
   } else {
-  for (int s = 0; s < fp.num_slots; ++s) {
-    const Slot& slot = slots[fp.slot_begin + s];
-    if (slot.variable < 0) continue;
-    JacobianMap J(ptrs[s], m, slot.tangent);
-    Eigen::Map<Eigen::VectorXd> bs(t.b + slot.b_offset, slot.tangent);
-    bs.noalias() -= w.gradient_scale * (J.transpose() * rv);
-    if (fp.entry->loss) {
-      // J~ = sqrt(rho') (J - alpha/s r (r^T J)).
-      if (w.alpha_over_s != 0.0) {
-        const Eigen::RowVectorXd rtJ = rv.transpose() * J;
-        J.noalias() -= w.alpha_over_s * rv * rtJ;
+    for (int s = 0; s < fp.num_slots; ++s) {
+      const Slot& slot = slots[fp.slot_begin + s];
+      if (slot.variable < 0) continue;
+      JacobianMap J(ptrs[s], m, slot.tangent);
+      Eigen::Map<Eigen::VectorXd> bs(t.b + slot.b_offset, slot.tangent);
+      bs.noalias() -= w.gradient_scale * (J.transpose() * rv);
+      if (fp.entry->loss) {
+        // J~ = sqrt(rho') (J - alpha/s r (r^T J)).
+        if (w.alpha_over_s != 0.0) {
+          const Eigen::RowVectorXd rtJ = rv.transpose() * J;
+          J.noalias() -= w.alpha_over_s * rv * rtJ;
+        }
+        J *= w.sqrt_rho1;
       }
-      J *= w.sqrt_rho1;
     }
-  }
   }
   double* bases[3] = {t.rr, t.ee, t.er};
   for (int k = 0; k < fp.num_pairs; ++k) {
@@ -566,8 +566,8 @@ bool NormalEquations::solveDamped(double lambda, double min_diag, double max_dia
   auto damp = [&](double h) { return lambda * std::min(std::max(h, min_diag), max_diag); };
   if (plan.elims.empty()) {
     // Nothing to eliminate: S = H_rr, the damping goes to the solver as a
-    // diagonal shift (no copy of H_rr; the dense solver factors in its own
-    // work matrix).
+    // diagonal shift (no copy of H_rr; the dense solver factors in the
+    // unused lower triangle of H_rr and restores its diagonal).
     shift_.resize(reduced_size_);
     for (int t = 0; t < reduced_size_; ++t) shift_[t] = damp(h_rr_.values()[h_rr_.diagonalIndex(t)]);
     dx->resize(total_size_);
