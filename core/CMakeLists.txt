@@ -8,6 +8,7 @@ add_library(balins_core
   estimator_options.cpp
   prior_factors.cpp
   lidar_constraints.cpp
+  calibration_random_walk.cpp
   estimator.cpp
 )
 target_link_libraries(balins_core PUBLIC balins_imu balins_lidar balins_solver PRIVATE balins_warnings)

@@ -97,6 +97,7 @@ void visitOptions(EstimatorOptions& o, Visitor& v) {
     v.real("huber_delta", p.huber_delta);
     v.integer("num_threads", p.num_threads);
     v.boolean("first_estimate_jacobians", p.first_estimate_jacobians);
+    v.real("lidar_prior_weight", p.lidar_prior_weight);
   });
   v.section("calibration", [&] {
     CalibrationOptions& c = o.calibration;
@@ -109,6 +110,9 @@ void visitOptions(EstimatorOptions& o, Visitor& v) {
     v.real("td_reset_threshold", c.td_reset_threshold);
     v.real("extrinsic_prior_position_std", c.extrinsic_prior_position_std);
     v.real("extrinsic_prior_rotation_std_deg", c.extrinsic_prior_rotation_std_deg);
+    v.real("extrinsic_random_walk_position", c.extrinsic_random_walk_position);
+    v.real("extrinsic_random_walk_rotation_deg", c.extrinsic_random_walk_rotation_deg);
+    v.real("time_delay_random_walk", c.time_delay_random_walk);
   });
   v.section("priors", [&] {
     PriorOptions& p = o.priors;

@@ -68,6 +68,8 @@ void validate(const EstimatorOptions& o) {
   require(positive(o.optimization.outlier_chi2), "optimization.outlier_chi2", "must be > 0");
   require(positive(o.optimization.huber_delta), "optimization.huber_delta", "must be > 0");
   require(o.optimization.num_threads >= 1, "optimization.num_threads", "must be >= 1");
+  require(std::isfinite(o.optimization.lidar_prior_weight) && o.optimization.lidar_prior_weight <= 1.0,
+          "optimization.lidar_prior_weight", "must be <= 1 (<= 0: 1 / window_size)");
   require(o.calibration.q_b_r.coeffs().allFinite() && std::abs(o.calibration.q_b_r.norm() - 1.0) < 1e-3,
           "calibration.q_b_r", "must be a unit quaternion");
   require(o.calibration.p_b_r.allFinite(), "calibration.p_b_r", "must be finite");
@@ -78,6 +80,12 @@ void validate(const EstimatorOptions& o) {
           "must be > 0");
   require(positive(o.calibration.extrinsic_prior_rotation_std_deg), "calibration.extrinsic_prior_rotation_std_deg",
           "must be > 0");
+  require(nonNegative(o.calibration.extrinsic_random_walk_position), "calibration.extrinsic_random_walk_position",
+          "must be >= 0 (0: no walk)");
+  require(nonNegative(o.calibration.extrinsic_random_walk_rotation_deg),
+          "calibration.extrinsic_random_walk_rotation_deg", "must be >= 0 (0: no walk)");
+  require(nonNegative(o.calibration.time_delay_random_walk), "calibration.time_delay_random_walk",
+          "must be >= 0 (0: no walk)");
   require(positive(o.priors.position_std), "priors.position_std", "must be > 0");
   require(positive(o.priors.attitude_std_deg), "priors.attitude_std_deg", "must be > 0");
   require(positive(o.priors.velocity_std), "priors.velocity_std", "must be > 0");

@@ -47,6 +47,20 @@ struct CalibrationOptions {
   double td_reset_threshold = 0.2;   // s
   double extrinsic_prior_position_std = 0.1;  // m, prior about the initial guess (FF-LINS)
   double extrinsic_prior_rotation_std_deg = 1.0;  // deg (FF-LINS)
+  // Random walk of the calibration in the marginalization prior
+  // (core/calibration_random_walk.h): the prior forgets calibration evidence
+  // at these rates, so that an estimate locked in by early, poorly excited
+  // windows can still move; 0 turns a walk off (FF-LINS: no walk). Over the
+  // 60 s of issue 6's convergence target the defaults amount to 7.7 cm,
+  // 0.15 deg and 3.9 ms: the prior keeps about a minute of evidence at the
+  // accuracy asked of the estimate. Measured on the three handheld suite
+  // sequences from a guess 3 deg / 5 cm / 10 ms off (90 s): extrinsic
+  // rotation 0.015-0.15 deg and t_d within 0.3 ms at 60 s, ARE 0.16-0.18 deg,
+  // against 0.04-0.42 deg, 0.2-1 ms and ARE 0.32-0.53 deg without the walk
+  // (issue 6 note, with the calibration script there).
+  double extrinsic_random_walk_position = 0.01;      // m / sqrt(s)
+  double extrinsic_random_walk_rotation_deg = 0.02;  // deg / sqrt(s)
+  double time_delay_random_walk = 0.0005;            // s / sqrt(s)
 };
 
 // Priors of the first keyframe (FF-LINS static initialization) and the soft
@@ -77,6 +91,21 @@ struct OptimizationOptions {
   // Marginalization prior with first-estimate Jacobians (basalt) instead of
   // FF-LINS's fixed-J prior without them.
   bool first_estimate_jacobians = false;
+  // Weight of the plane-point BA factors' information when they are
+  // marginalized into the prior; <= 0 means 1 / window_size. A same-plane
+  // factor holds one point of every keyframe in the window, and nearly all
+  // of the newest window's factors go into the prior when its oldest
+  // keyframe leaves, so each keyframe map's points enter the prior with the
+  // factors of every window it stays in: at weight 1 their noise is counted
+  // up to window_size times. (An FF-LINS point-to-plane factor joins the
+  // newest keyframe to one other; only those with the oldest are
+  // marginalized, each map once; they always keep weight 1.) 1 / window_size
+  // removes that double counting but loses the attitude anchoring the
+  // overconfident prior gave: quick_campus with the calibration at the
+  // truth, ARE 0.056 deg at 1 and 0.38 deg at 0.1, so the default stays 1
+  // (FF-LINS) and the calibration's overconfidence is handled by the random
+  // walk above instead (issue 6 note).
+  double lidar_prior_weight = 1.0;
 };
 
 // Failure detection (issue 6: "detected, reported, keep going").
