@@ -1,7 +1,9 @@
 // Test helper: simulate a sequence of configs/sim/ and run the estimator on it.
 #pragma once
 
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "core/estimator.h"
 #include "tools/dataset/dataset.h"
@@ -15,6 +17,7 @@ struct DatasetRun {
   eval::Trajectory keyframes;
   std::vector<EstimatorEvent> events;
   CalibrationEstimate calibration;
+  std::vector<CalibrationEstimate> calibration_history;  // after every solve
   EstimatorStatistics statistics;
   bool initialized = false;
 };
@@ -28,9 +31,11 @@ inline std::string simulateSequence(const std::string& name, double duration, co
   return dir;
 }
 
-// Options from the dataset's sensors (as `balins run` does), then `tune`.
+// Options from the dataset's sensors (as `balins run` does), then `tune`;
+// data up to max_time (s of the IMU clock) only.
 template <class Tune>
-DatasetRun runDataset(const dataset::Dataset& ds, Tune tune) {
+DatasetRun runDataset(const dataset::Dataset& ds, Tune tune,
+                      double max_time = std::numeric_limits<double>::infinity()) {
   EstimatorOptions o;
   o.imu_noise = ds.sensors().imu_noise;
   o.gravity.magnitude = ds.sensors().gravity;
@@ -43,14 +48,16 @@ DatasetRun runDataset(const dataset::Dataset& ds, Tune tune) {
   e.setRealtimeCallback([&](const RealtimePose& p) { run.realtime.push_back({p.t, p.p_w_b, p.q_w_b}); });
   e.setKeyframeCallback([&](const KeyframeEstimate& k) { run.keyframes.push_back({k.t, k.p_w_b, k.q_w_b}); });
   e.setEventCallback([&](const EstimatorEvent& ev) { run.events.push_back(ev); });
+  e.setCalibrationCallback([&](const CalibrationEstimate& c) { run.calibration_history.push_back(c); });
   std::size_t next = 0;
   const auto& imu = ds.imu();
   for (std::size_t i = 0; i < ds.frameCount(); ++i) {
     const LidarFrame f = ds.readFrame(i);
+    if (f.timestamp > max_time) break;
     while (next < imu.size() && imu[next].t <= f.timestamp + 0.1) e.addImu(imu[next++]);
     e.addLidarFrame(f);
   }
-  while (next < imu.size()) e.addImu(imu[next++]);
+  while (next < imu.size() && imu[next].t <= max_time + 0.2) e.addImu(imu[next++]);
   e.finish();
   run.calibration = e.calibration();
   run.statistics = e.statistics();
