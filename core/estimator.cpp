@@ -351,7 +351,7 @@ struct Estimator::Impl {
     InsPoseProvider provider(*ins);
     LidarFrame deskewed;
     try {
-      deskewed = deskewFrame(filtered, t_end, provider, Tbr, t_d);
+      deskewed = deskewFrame(filtered, t_end, provider, Tbr, t_d, nullptr, options.deskew_pose_step);
     } catch (const std::out_of_range& e) {
       dropFrame(raw.timestamp, std::string("deskewing failed: ") + e.what());
       return;

@@ -55,6 +55,7 @@ void visitOptions(EstimatorOptions& o, Visitor& v) {
     v.real("map_voxel_size", o.map.voxel_size);
     v.integer("query_point_filter_num", o.query.point_filter_num);
     v.real("query_voxel_size", o.query.voxel_size);
+    v.real("deskew_pose_step", o.deskew_pose_step);
   });
   v.section("keyframe", [&] {
     v.real("max_interval", o.keyframe.max_interval);

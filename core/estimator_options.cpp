@@ -67,6 +67,8 @@ void validate(const EstimatorOptions& o) {
           "at least one iteration is needed");
   require(positive(o.optimization.outlier_chi2), "optimization.outlier_chi2", "must be > 0");
   require(positive(o.optimization.huber_delta), "optimization.huber_delta", "must be > 0");
+  require(nonNegative(o.deskew_pose_step) && o.deskew_pose_step <= 0.05, "lidar.deskew_pose_step",
+          "must be in [0, 0.05] s (0: exact)");
   require(o.optimization.num_threads >= 1, "optimization.num_threads", "must be >= 1");
   require(std::isfinite(o.optimization.lidar_prior_weight) && o.optimization.lidar_prior_weight <= 1.0,
           "optimization.lidar_prior_weight", "must be <= 1 (<= 0: 1 / window_size)");

@@ -147,6 +147,10 @@ struct EstimatorOptions {
   double reintegration_sigma = 6.0;    // preintegration re-integrated when a bias moved more (bias stds)
   // ---- LiDAR front end
   PreprocessOptions preprocess;        // range 1..250 m
+  // s, deskewing interpolates the INS poses on a grid of this step instead of
+  // one INS query per point time (lidar/deskew.h: error |d omega/dt| h^2 / 8,
+  // 1.3e-6 rad at 1 ms and 10 rad/s^2); 0: exact query per point.
+  double deskew_pose_step = 0.001;
   KeyframeOptions keyframe;            // 0.475 s, 0.4 m, 10 deg
   KeyframeMapOptions map;              // 0.5 m voxels
   QueryPointOptions query;             // every 10th point, 0.5 m voxels

@@ -31,7 +31,20 @@ double frameEndTime(const LidarFrame& frame);
 // other fields copied. Points whose pose is unavailable are dropped and
 // counted in stats->no_pose. Throws std::out_of_range (naming the time) when
 // the provider has no pose at t_end + t_d. Stats are added to *stats.
+//
+// pose_grid_step > 0: the provider is asked for poses on a grid of this step
+// over the frame's time span only, and each point's pose is interpolated
+// between its two grid nodes (position linearly, attitude by normalized
+// quaternion interpolation). Why: a Livox frame has ~10^4 distinct point
+// times, and one INS query per point (search, Hermite position, slerp) was
+// ~14 % of the estimator's time. Error of the interpolation for a step h:
+// position |a| h^2 / 8, attitude |d omega / dt| h^2 / 8 (plus the
+// nlerp-vs-slerp difference, O((|omega| h)^3)); at h = 1 ms, 10 m/s^2 and
+// 10 rad/s^2 that is 1.3e-6 m and 1.3e-6 rad (0.1 mm at 100 m range), far
+// below the LiDAR noise. Points whose grid nodes are not both available fall
+// back to an exact query. 0: one exact query per distinct point time.
 LidarFrame deskewFrame(const LidarFrame& frame, double t_end, const PoseProvider& poses,
-                       const Eigen::Isometry3d& T_b_r, double t_d, DeskewStats* stats = nullptr);
+                       const Eigen::Isometry3d& T_b_r, double t_d, DeskewStats* stats = nullptr,
+                       double pose_grid_step = 0.0);
 
 }  // namespace balins

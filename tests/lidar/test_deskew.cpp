@@ -106,6 +106,41 @@ TEST_CASE("deskewing makes a moving scan consistent with the static scene", "[li
   CHECK(surfaceError(wrong_td, setup, truth, t_end).first > 1e3 * after.second);
 }
 
+TEST_CASE("deskewing on a pose grid: within the interpolation bound, same drops", "[lidar][deskew]") {
+  std::mt19937 rng(8);
+  const ScanSetup setup;
+  const AnalyticMotion truth(99.0, 101.0);
+  const LidarFrame raw = scan(setup, truth, 4000, rng);
+  const double t_end = frameEndTime(raw);
+  // Interpolation bound (lidar/deskew.h): attitude |d omega / dt| h^2 / 8.
+  // This motion's body rate (yaw 1.5 rad/s about a roll axis turning at
+  // 0.5 rad/s) changes at 1.5 * 0.5 = 0.75 rad/s^2; its velocity is constant,
+  // so positions interpolate exactly. A point at range r (at most the room's
+  // diagonal, 32.1 m) plus the lever arm (0.23 m) moves by (r + 0.23) times
+  // the attitude error.
+  const double diagonal = (setup.room.max_corner - setup.room.min_corner).norm();
+  for (const double h : {0.001, 0.02}) {
+    const double bound = (diagonal + setup.T_b_r.translation().norm()) * 0.75 * h * h / 8.0;
+    DeskewStats stats;
+    const LidarFrame fixed = deskewFrame(raw, t_end, truth, setup.T_b_r, setup.t_d, &stats, h);
+    const auto error = surfaceError(fixed, setup, truth, t_end);
+    INFO("h = " << h << " s: max wall distance " << error.second << " m, bound " << bound << " m");
+    CHECK(error.second < bound);
+    CHECK(error.second > 1e-12);  // the grid was used: not the exact path
+    CHECK(stats.corrected == raw.points.size());
+  }
+  // Points whose grid nodes are missing fall back to exact queries: the
+  // same points are dropped as without the grid.
+  const AnalyticMotion late(100.05 + setup.t_d, 101.0);
+  DeskewStats exact_stats, grid_stats;
+  deskewFrame(raw, t_end, late, setup.T_b_r, setup.t_d, &exact_stats);
+  deskewFrame(raw, t_end, late, setup.T_b_r, setup.t_d, &grid_stats, 0.001);
+  CHECK(grid_stats.no_pose == exact_stats.no_pose);
+  CHECK(grid_stats.corrected == exact_stats.corrected);
+  CHECK(exact_stats.no_pose == 2000);
+  CHECK_THROWS_AS(deskewFrame(raw, t_end, truth, setup.T_b_r, setup.t_d, nullptr, -0.001), std::invalid_argument);
+}
+
 TEST_CASE("deskewing: missing poses are counted or reported", "[lidar][deskew]") {
   std::mt19937 rng(9);
   const ScanSetup setup;
