@@ -55,9 +55,9 @@ struct CalibrationOptions {
   // 0.15 deg and 3.9 ms: the prior keeps about a minute of evidence at the
   // accuracy asked of the estimate. Measured on the three handheld suite
   // sequences from a guess 3 deg / 5 cm / 10 ms off (90 s): extrinsic
-  // rotation 0.015-0.15 deg and t_d within 0.3 ms at 60 s, ARE 0.16-0.18 deg,
-  // against 0.04-0.42 deg, 0.2-1 ms and ARE 0.32-0.53 deg without the walk
-  // (issue 6 note, with the calibration script there).
+  // rotation 0.015-0.15 deg and t_d within 0.3 ms at 60 s, ARE 0.15-0.18 deg,
+  // against 0.13-0.43 deg, 0.4-0.7 ms and ARE 0.43-0.53 deg without the walk
+  // (issue 6 note; guesses as in tests/core/test_estimator_calibration.cpp).
   double extrinsic_random_walk_position = 0.01;      // m / sqrt(s)
   double extrinsic_random_walk_rotation_deg = 0.02;  // deg / sqrt(s)
   double time_delay_random_walk = 0.0005;            // s / sqrt(s)
