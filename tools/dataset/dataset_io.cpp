@@ -182,10 +182,24 @@ std::vector<ImuSample> readImuCsv(const std::string& path, std::string* accel_un
 // ------------------------------------------------------------------ PLY frames
 
 namespace {
+// How a property's bytes are read; decided once from the header's type name
+// (comparing the type strings for every point was ~10 % of `balins run`).
+enum class PlyKind { kDouble, kFloat, kUint8, kUint16, kUint32, kSkipped };
+
+PlyKind plyKind(const std::string& t) {
+  if (t == "double" || t == "float64") return PlyKind::kDouble;
+  if (t == "float" || t == "float32") return PlyKind::kFloat;
+  if (t == "uchar" || t == "uint8") return PlyKind::kUint8;
+  if (t == "ushort" || t == "uint16") return PlyKind::kUint16;
+  if (t == "uint" || t == "uint32") return PlyKind::kUint32;
+  return PlyKind::kSkipped;  // other types are skipped by the reader (read as 0)
+}
+
 struct PlyProperty {
   std::string name;
   std::string type;  // float, double, uchar
   std::size_t offset = 0;
+  PlyKind kind = PlyKind::kSkipped;
 };
 
 std::size_t plyTypeSize(const std::string& t) {
@@ -197,28 +211,33 @@ std::size_t plyTypeSize(const std::string& t) {
 }
 
 double readProperty(const char* rec, const PlyProperty& p) {
-  if (p.type == "double" || p.type == "float64") {
-    double v;
-    std::memcpy(&v, rec + p.offset, 8);
-    return v;
+  switch (p.kind) {
+    case PlyKind::kDouble: {
+      double v;
+      std::memcpy(&v, rec + p.offset, 8);
+      return v;
+    }
+    case PlyKind::kFloat: {
+      float v;
+      std::memcpy(&v, rec + p.offset, 4);
+      return v;
+    }
+    case PlyKind::kUint8:
+      return static_cast<unsigned char>(rec[p.offset]);
+    case PlyKind::kUint16: {
+      std::uint16_t v;
+      std::memcpy(&v, rec + p.offset, 2);
+      return v;
+    }
+    case PlyKind::kUint32: {
+      std::uint32_t v;
+      std::memcpy(&v, rec + p.offset, 4);
+      return v;
+    }
+    case PlyKind::kSkipped:
+      break;
   }
-  if (p.type == "float" || p.type == "float32") {
-    float v;
-    std::memcpy(&v, rec + p.offset, 4);
-    return v;
-  }
-  if (p.type == "uchar" || p.type == "uint8") return static_cast<unsigned char>(rec[p.offset]);
-  if (p.type == "ushort" || p.type == "uint16") {
-    std::uint16_t v;
-    std::memcpy(&v, rec + p.offset, 2);
-    return v;
-  }
-  if (p.type == "uint" || p.type == "uint32") {
-    std::uint32_t v;
-    std::memcpy(&v, rec + p.offset, 4);
-    return v;
-  }
-  return 0.0;  // other types are skipped by the reader
+  return 0.0;
 }
 }  // namespace
 
@@ -295,6 +314,7 @@ LidarFrame readPlyFrame(const std::string& path, int* frame_index) {
       const std::size_t sz = plyTypeSize(p.type);
       if (sz == 0) fail(path, ln, "unsupported property type '" + p.type + "'");
       p.offset = stride;
+      p.kind = plyKind(p.type);
       stride += sz;
       props.push_back(p);
     } else {
