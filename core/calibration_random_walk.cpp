@@ -5,7 +5,6 @@
 #include <string>
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 namespace balins {
 
@@ -52,66 +51,29 @@ std::shared_ptr<MarginalizationPrior> addCalibrationRandomWalk(const Marginaliza
 
   const Eigen::MatrixXd H = J.transpose() * J;
   const Eigen::VectorXd g = J.transpose() * prior.residualAtLinearizationPoint();
-  const int nc = static_cast<int>(c_idx.size());
-  const int nx = static_cast<int>(x_idx.size());
-  auto sub = [&](const std::vector<int>& rows, const std::vector<int>& cols) {
-    Eigen::MatrixXd m(rows.size(), cols.size());
-    for (std::size_t i = 0; i < rows.size(); ++i)
-      for (std::size_t j = 0; j < cols.size(); ++j) m(i, j) = H(rows[i], cols[j]);
-    return m;
-  };
-  const Eigen::MatrixXd Hxx = sub(x_idx, x_idx), Hxc = sub(x_idx, c_idx), Hcc = sub(c_idx, c_idx);
-  Eigen::VectorXd gx(nx), gc(nc), q_inv(nc);
-  for (int i = 0; i < nx; ++i) gx[i] = g[x_idx[i]];
-  for (int i = 0; i < nc; ++i) {
-    gc[i] = g[c_idx[i]];
-    q_inv[i] = 1.0 / q[i];
-  }
+  const Eigen::VectorXd q_inv = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size())).cwiseInverse();
+  const Eigen::MatrixXd Hxc = H(x_idx, c_idx);
   // M = H_cc + Q^-1 is positive definite because Q^-1 is.
-  Eigen::MatrixXd M = Hcc;
+  Eigen::MatrixXd M = H(c_idx, c_idx);
   M.diagonal() += q_inv;
   const Eigen::LLT<Eigen::MatrixXd> llt(M);
   const Eigen::MatrixXd Minv_Hcx = llt.solve(Hxc.transpose());
-  const Eigen::VectorXd Minv_gc = llt.solve(gc);
-  const Eigen::MatrixXd Minv = llt.solve(Eigen::MatrixXd::Identity(nc, nc));
+  const Eigen::VectorXd Minv_gc = llt.solve(Eigen::VectorXd(g(c_idx)));
+  const Eigen::MatrixXd Minv = llt.solve(Eigen::MatrixXd::Identity(M.rows(), M.cols()));
 
-  const Eigen::MatrixXd Hxx_new = Hxx - Hxc * Minv_Hcx;
-  const Eigen::MatrixXd Hxc_new = Minv_Hcx.transpose() * q_inv.asDiagonal();
-  const Eigen::MatrixXd Hcc_new = Eigen::MatrixXd(q_inv.asDiagonal()) - q_inv.asDiagonal() * Minv * q_inv.asDiagonal();
-  const Eigen::VectorXd gx_new = gx - Hxc * Minv_gc;
-  const Eigen::VectorXd gc_new = q_inv.asDiagonal() * Minv_gc;
-  Eigen::MatrixXd Hn = Eigen::MatrixXd::Zero(n, n);
-  Eigen::VectorXd gn = Eigen::VectorXd::Zero(n);
-  for (int i = 0; i < nx; ++i) {
-    gn[x_idx[i]] = gx_new[i];
-    for (int j = 0; j < nx; ++j) Hn(x_idx[i], x_idx[j]) = Hxx_new(i, j);
-    for (int j = 0; j < nc; ++j) Hn(x_idx[i], c_idx[j]) = Hn(c_idx[j], x_idx[i]) = Hxc_new(i, j);
-  }
-  for (int i = 0; i < nc; ++i) {
-    gn[c_idx[i]] = gc_new[i];
-    for (int j = 0; j < nc; ++j) Hn(c_idx[i], c_idx[j]) = Hcc_new(i, j);
-  }
+  Eigen::MatrixXd Hn(n, n);
+  Eigen::VectorXd gn(n);
+  Hn(x_idx, x_idx) = H(x_idx, x_idx) - Hxc * Minv_Hcx;
+  Hn(x_idx, c_idx) = Minv_Hcx.transpose() * q_inv.asDiagonal();
+  Hn(c_idx, x_idx) = Eigen::MatrixXd(Hn(x_idx, c_idx).transpose());
+  Hn(c_idx, c_idx) = Eigen::MatrixXd(q_inv.asDiagonal()) - q_inv.asDiagonal() * Minv * q_inv.asDiagonal();
+  gn(x_idx) = g(x_idx) - Hxc * Minv_gc;
+  gn(c_idx) = q_inv.asDiagonal() * Minv_gc;
 
-  // Back to the square-root form r = r0 + J d, as marginalize() does:
-  // H' = V S V^T, J' = S^1/2 V^T, r0' = S^-1/2 V^T g'.
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Hn + Hn.transpose()));
-  const Eigen::VectorXd& ev = es.eigenvalues();
-  const double threshold = rank_threshold * std::max(ev.maxCoeff(), 0.0);
-  std::vector<int> keep;
-  for (int i = 0; i < n; ++i) {
-    if (ev[i] > threshold && ev[i] > 0.0) keep.push_back(i);
-  }
-  Eigen::MatrixXd Jn(keep.size(), n);
-  Eigen::VectorXd r0n(keep.size());
-  for (std::size_t k = 0; k < keep.size(); ++k) {
-    const double s = std::sqrt(ev[keep[k]]);
-    const Eigen::VectorXd v = es.eigenvectors().col(keep[k]);
-    Jn.row(static_cast<Eigen::Index>(k)) = s * v.transpose();
-    r0n[static_cast<Eigen::Index>(k)] = v.dot(gn) / s;
-  }
+  SquareRootForm root = squareRootForm(Hn, gn, rank_threshold);
   const std::vector<const ParameterBlock*> const_blocks(blocks.begin(), blocks.end());
-  return std::make_shared<MarginalizationPrior>(const_blocks, prior.linearizationPoint(), std::move(Jn),
-                                                std::move(r0n), prior.costOffset());
+  return std::make_shared<MarginalizationPrior>(const_blocks, prior.linearizationPoint(), std::move(root.J),
+                                                std::move(root.r0), prior.costOffset());
 }
 
 }  // namespace balins

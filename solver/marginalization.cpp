@@ -32,6 +32,25 @@ Eigen::MatrixXd pseudoInverse(const Eigen::MatrixXd& A, double threshold) {
 
 }  // namespace
 
+SquareRootForm squareRootForm(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, double rank_threshold) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (H + H.transpose()));
+  const Eigen::VectorXd& ev = es.eigenvalues();
+  const double limit = rank_threshold * std::max(ev.size() ? ev.maxCoeff() : 0.0, 0.0);
+  std::vector<int> keep;
+  for (int i = 0; i < ev.size(); ++i)
+    if (ev[i] > limit && ev[i] > 0.0) keep.push_back(i);
+  SquareRootForm root;
+  root.J.resize(static_cast<Eigen::Index>(keep.size()), H.cols());
+  root.r0.resize(static_cast<Eigen::Index>(keep.size()));
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    const double s = std::sqrt(ev[keep[k]]);
+    const Eigen::VectorXd v = es.eigenvectors().col(keep[k]);
+    root.J.row(static_cast<Eigen::Index>(k)) = s * v.transpose();
+    root.r0[static_cast<Eigen::Index>(k)] = v.dot(g) / s;
+  }
+  return root;
+}
+
 MarginalizationPrior::MarginalizationPrior(const std::vector<const ParameterBlock*>& blocks, Eigen::VectorXd x0,
                                            Eigen::MatrixXd J, Eigen::VectorXd r0, double cost_offset)
     : Factor(static_cast<int>(r0.size()), tangentSizesOf(blocks)),
@@ -149,23 +168,11 @@ MarginalizationResult marginalize(Problem& problem, const std::vector<ParameterB
     const Eigen::VectorXd gs = g0.head(nk) - Hkd * (Hdd_inv * g0.tail(nd));
     const double marginal_at_x0 = model_at_x0 - 0.5 * g0.tail(nd).dot(Hdd_inv * g0.tail(nd));
 
-    // Square root: H* = V S V^T, J = S^1/2 V^T, r0 = S^-1/2 V^T g* (kept rank).
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hs);
-    const Eigen::VectorXd& ev = es.eigenvalues();
-    const double limit = options.rank_threshold * std::max(ev.size() ? ev.maxCoeff() : 0.0, 0.0);
-    std::vector<int> keep;
-    for (int i = 0; i < ev.size(); ++i)
-      if (ev[i] > limit && ev[i] > 0.0) keep.push_back(i);
-    result.rank = static_cast<int>(keep.size());
+    SquareRootForm root = squareRootForm(Hs, gs, options.rank_threshold);
+    result.rank = static_cast<int>(root.r0.size());
     if (result.rank > 0) {
-      Eigen::MatrixXd J(result.rank, nk);
-      Eigen::VectorXd r0(result.rank);
-      for (int k = 0; k < result.rank; ++k) {
-        const double s = std::sqrt(ev[keep[k]]);
-        const Eigen::VectorXd v = es.eigenvectors().col(keep[k]);
-        J.row(k) = s * v.transpose();
-        r0[k] = v.dot(gs) / s;
-      }
+      Eigen::MatrixXd& J = root.J;
+      Eigen::VectorXd& r0 = root.r0;
       // x0: each kept block's linearization point, else its current value.
       int ambient = 0;
       for (const ParameterBlock* b : kept) ambient += b->ambientSize();

@@ -66,6 +66,17 @@ class MarginalizationPrior final : public Factor {
   double cost_offset_;
 };
 
+// The square-root form of a quadratic model with Hessian H (symmetric PSD)
+// and gradient g: H = V S V^T over the eigenvalues above
+// rank_threshold * max, J = S^1/2 V^T, r0 = S^-1/2 V^T g, so that
+// 1/2 |r0 + J d|^2 has Hessian H and gradient g at d = 0 (on the range of H).
+// J has one row per kept eigenvalue (possibly none).
+struct SquareRootForm {
+  Eigen::MatrixXd J;
+  Eigen::VectorXd r0;
+};
+SquareRootForm squareRootForm(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, double rank_threshold);
+
 struct MarginalizationOptions {
   // Eigenvalues of H_dd and H* below rank_threshold * (largest eigenvalue) are
   // treated as zero (null space: unobservable directions such as global yaw).
