@@ -12,7 +12,6 @@
 #include "core/calibration_random_walk.h"
 #include "core/lidar_constraints.h"
 #include "core/prior_factors.h"
-#include "core/scaled_factor.h"
 #include "imu/imu_input.h"
 #include "imu/mechanization.h"
 #include "imu/preintegration.h"
@@ -21,7 +20,6 @@
 #include "lidar/deskew.h"
 #include "lidar/keyframe_map.h"
 #include "lidar/keyframe_selector.h"
-#include "lidar/plane_point_ba_factor.h"
 #include "lidar/preprocess.h"
 #include "solver/levenberg_marquardt.h"
 #include "solver/lie.h"
@@ -675,7 +673,7 @@ struct Estimator::Impl {
     for (ParameterBlock* b : r.kept_blocks) {
       if (b == extrinsic.get() && (qp > 0.0 || qr > 0.0)) {
         Eigen::VectorXd v(6);
-        v << Eigen::Vector3d::Constant(std::max(qp, 0.0)), Eigen::Vector3d::Constant(std::max(qr, 0.0));
+        v << Eigen::Vector3d::Constant(qp), Eigen::Vector3d::Constant(qr);
         q.push_back(v);
         any = true;
       } else if (b == time_delay.get() && qt > 0.0) {
@@ -691,34 +689,9 @@ struct Estimator::Impl {
     problem.addFactor(std::move(walked), r.kept_blocks);
   }
 
-  // Weight of the LiDAR information that goes into the marginalization prior
-  // (OptimizationOptions::lidar_prior_weight).
-  double lidarPriorWeight() const {
-    const double w = options.optimization.lidar_prior_weight;
-    return w > 0.0 ? w : 1.0 / options.window_size;
-  }
-
   void marginalizeOldest() {
     Keyframe& oldest = window.front();
     MarginalizationOptions mo;
-    const double w = lidarPriorWeight();
-    if (w < 1.0) {
-      // Re-weight the same-plane factors that go into the prior (see the option).
-      std::vector<FactorId> ids;
-      for (FactorId id : lidar_factor_ids) {
-        if (!problem.hasFactor(id)) continue;
-        const FactorEntry& e = problem.factor(id);
-        if (std::find(e.blocks.begin(), e.blocks.end(), oldest.pose.get()) == e.blocks.end()) continue;
-        if (dynamic_cast<const PlanePointBaFactor*>(e.factor.get()) == nullptr) continue;  // point-to-plane: 1
-        ids.push_back(id);
-      }
-      for (FactorId id : ids) {
-        const FactorEntry e = problem.factor(id);
-        problem.removeFactor(id);
-        problem.addFactor(std::make_shared<ScaledFactor>(e.factor, w), e.blocks,
-                          std::make_shared<HuberLoss>(options.optimization.huber_delta * std::sqrt(w)));
-      }
-    }
     const MarginalizationResult r = marginalize(problem, {oldest.pose.get(), oldest.speedbias.get()}, mo);
     if (r.prior) applyCalibrationRandomWalk(r, window[1].t - oldest.t);
     if (!options.optimization.first_estimate_jacobians) {

@@ -98,7 +98,6 @@ void visitOptions(EstimatorOptions& o, Visitor& v) {
     v.real("huber_delta", p.huber_delta);
     v.integer("num_threads", p.num_threads);
     v.boolean("first_estimate_jacobians", p.first_estimate_jacobians);
-    v.real("lidar_prior_weight", p.lidar_prior_weight);
   });
   v.section("calibration", [&] {
     CalibrationOptions& c = o.calibration;

@@ -70,8 +70,6 @@ void validate(const EstimatorOptions& o) {
   require(nonNegative(o.deskew_pose_step) && o.deskew_pose_step <= 0.05, "lidar.deskew_pose_step",
           "must be in [0, 0.05] s (0: exact)");
   require(o.optimization.num_threads >= 1, "optimization.num_threads", "must be >= 1");
-  require(std::isfinite(o.optimization.lidar_prior_weight) && o.optimization.lidar_prior_weight <= 1.0,
-          "optimization.lidar_prior_weight", "must be <= 1 (<= 0: 1 / window_size)");
   require(o.calibration.q_b_r.coeffs().allFinite() && std::abs(o.calibration.q_b_r.norm() - 1.0) < 1e-3,
           "calibration.q_b_r", "must be a unit quaternion");
   require(o.calibration.p_b_r.allFinite(), "calibration.p_b_r", "must be finite");

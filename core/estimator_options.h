@@ -91,21 +91,6 @@ struct OptimizationOptions {
   // Marginalization prior with first-estimate Jacobians (basalt) instead of
   // FF-LINS's fixed-J prior without them.
   bool first_estimate_jacobians = false;
-  // Weight of the plane-point BA factors' information when they are
-  // marginalized into the prior; <= 0 means 1 / window_size. A same-plane
-  // factor holds one point of every keyframe in the window, and nearly all
-  // of the newest window's factors go into the prior when its oldest
-  // keyframe leaves, so each keyframe map's points enter the prior with the
-  // factors of every window it stays in: at weight 1 their noise is counted
-  // up to window_size times. (An FF-LINS point-to-plane factor joins the
-  // newest keyframe to one other; only those with the oldest are
-  // marginalized, each map once; they always keep weight 1.) 1 / window_size
-  // removes that double counting but loses the attitude anchoring the
-  // overconfident prior gave: quick_campus with the calibration at the
-  // truth, ARE 0.056 deg at 1 and 0.38 deg at 0.1, so the default stays 1
-  // (FF-LINS) and the calibration's overconfidence is handled by the random
-  // walk above instead (issue 6 note).
-  double lidar_prior_weight = 1.0;
 };
 
 // Failure detection (issue 6: "detected, reported, keep going").

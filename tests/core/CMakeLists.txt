@@ -1,7 +1,7 @@
 # core/: the estimator. Unit tests (no files) and end-to-end tests on
 # simulated sequences (need the simulator of tools/sim).
 balins_add_test(test_core
-  SOURCES test_prior_factors.cpp test_scaled_factor.cpp test_calibration_random_walk.cpp test_estimator_api.cpp test_estimator_config.cpp
+  SOURCES test_prior_factors.cpp test_calibration_random_walk.cpp test_estimator_api.cpp test_estimator_config.cpp
   LIBS balins_core balins_core_yaml balins_config)
 
 if(TARGET balins_sim AND TARGET balins_dataset)
