@@ -44,6 +44,15 @@ TEST_CASE("invalid options are rejected naming the field", "[core][api]") {
   o.optimization.first_iterations = 0;
   o.optimization.second_iterations = 0;
   CHECK_THROWS_WITH(Estimator(o), Catch::Matchers::Contains("iteration"));
+  o = EstimatorOptions{};
+  o.calibration.time_delay_random_walk = -1e-3;
+  CHECK_THROWS_WITH(Estimator(o), Catch::Matchers::Contains("time_delay_random_walk"));
+  o = EstimatorOptions{};
+  o.calibration.extrinsic_random_walk_rotation_deg = std::nan("");
+  CHECK_THROWS_WITH(Estimator(o), Catch::Matchers::Contains("extrinsic_random_walk_rotation_deg"));
+  o = EstimatorOptions{};
+  o.deskew_pose_step = 0.2;
+  CHECK_THROWS_WITH(Estimator(o), Catch::Matchers::Contains("deskew_pose_step"));
 }
 
 TEST_CASE("bad IMU and LiDAR input raises errors naming the times", "[core][api]") {
