@@ -7,6 +7,7 @@ add_library(balins_lidar
   deskew.cpp
   keyframe_selector.cpp
   voxel_grid.cpp
+  kd_tree.cpp
   keyframe_map.cpp
   plane_fit.cpp
   f2f_association.cpp

@@ -7,12 +7,12 @@
 #pragma once
 
 #include <cstddef>
-#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "lidar/kd_tree.h"
 #include "lidar/point_types.h"
 
 namespace balins {
@@ -46,21 +46,20 @@ class KeyframeMap {
   // The voxel-filtered map (after build()), in the keyframe's LiDAR frame,
   // in the kd-tree's leaf order (spatially coherent; indices from nearest()
   // refer to it).
-  const std::vector<Eigen::Vector3d>& points() const { return points_; }
+  const std::vector<Eigen::Vector3d>& points() const { return tree_.points(); }
   std::size_t pendingPointCount() const { return pending_.size(); }
 
   // The k nearest map points of q (keyframe LiDAR frame) closer than
   // max_distance, nearest first. Returns how many were found (<= k <= 64);
   // writes indices into points() and squared distances. Throws
-  // std::logic_error before build(). Exact (float search, double distances).
+  // std::logic_error before build(). Exact (up to near-ties: see
+  // KdTree3d::nearest).
   int nearest(const Eigen::Vector3d& q, int k, double max_distance, int* indices, double* squared_distances) const;
 
  private:
-  struct Index;
   KeyframeMapOptions options_;
-  std::vector<Eigen::Vector3d> points_;
   std::vector<Eigen::Vector3d> pending_;
-  std::unique_ptr<Index> index_;
+  KdTree3d tree_;
   bool built_ = false;
 };
 

@@ -5,6 +5,7 @@ balins_add_test(test_lidar
     test_plane_fit.cpp
     test_preprocess.cpp
     test_keyframe_map.cpp
+    test_kd_tree.cpp
     test_deskew.cpp
     test_association.cpp
   LIBS balins_lidar)

@@ -1,0 +1,82 @@
+// Exact k-nearest-neighbour search over a fixed set of 3-D points: the
+// keyframe maps' index (keyframe_map.h).
+//
+// nanoflann builds the tree (sliding-midpoint splits, leaves of at most
+// leaf_size points). The search runs on a flat copy of that tree: one array of
+// nodes in depth-first order, and the points in leaf order. kd_tree.cpp
+// explains the search and what it costs.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace balins {
+
+class KdTree3d {
+ public:
+  static constexpr int kMaxK = 64;
+  // m, per coordinate, for points and queries: squared distances then stay
+  // far inside float's range (the search ranks them as floats).
+  static constexpr double kMaxCoordinate = 1e15;
+
+  KdTree3d();
+  // Indexes a copy of points (finite, within kMaxCoordinate of the origin,
+  // fewer than 2^32 - 1; throws std::invalid_argument otherwise),
+  // reordered: points()[i] is input[order()[i]]. The order is the leaves'
+  // order, spatially coherent.
+  KdTree3d(const std::vector<Eigen::Vector3d>& points, int leaf_size);
+  ~KdTree3d();
+  KdTree3d(KdTree3d&&) noexcept;
+  KdTree3d& operator=(KdTree3d&&) noexcept;
+
+  const std::vector<Eigen::Vector3d>& points() const { return points_; }
+  const std::vector<std::uint32_t>& order() const { return order_; }
+  // Nodes on the longest root-to-leaf path (0 when nanoflann's own search
+  // is used, see kd_tree.cpp).
+  int depth() const { return depth_; }
+
+  // The k nearest points of q (1 <= k <= kMaxK, else std::invalid_argument)
+  // closer than sqrt(max_squared_distance): their indices into points() and
+  // squared distances, nearest first. Returns how many (0 for a non-finite
+  // q; std::invalid_argument for one beyond kMaxCoordinate). Exact, except that two points whose squared distances round to the
+  // same float (relative difference < 6e-8) may be taken in either order.
+  // Thread-safe: const, no shared scratch.
+  int nearest(const Eigen::Vector3d& q, int k, double max_squared_distance, std::uint32_t* indices,
+              double* squared_distances) const;
+
+ private:
+  // Inner node: the split coordinate `dim` (0..2) and the empty gap
+  // [low, high] between the children on it (low: the largest coordinate in
+  // the first child, high: the smallest in the second); the first child is
+  // the next node, the second at `second_child`. Leaf: dim = -1, point
+  // indices [begin, end).
+  struct Node {
+    union {
+      struct {
+        double low, high;
+      } split;
+      struct {
+        std::uint32_t begin, end;
+      } leaf;
+    };
+    std::int32_t dim;
+    std::uint32_t second_child;
+  };
+  struct Fallback;  // nanoflann's own search, for versions whose tree layout is not known here
+
+  template <int kFixed>
+  void walk(const Eigen::Vector3d& q, int k, std::uint64_t* keys) const;
+
+  std::vector<Node> nodes_;
+  std::vector<Eigen::Vector3d> points_;
+  double box_low_[3] = {0, 0, 0}, box_high_[3] = {0, 0, 0};
+  int depth_ = 0;  // longest root-to-leaf path, in nodes: bounds the walk's stack
+  std::vector<std::uint32_t> order_;
+  std::unique_ptr<Fallback> fallback_;
+};
+
+}  // namespace balins
