@@ -1,5 +1,6 @@
 #include "core/lidar_constraints.h"
 
+#include <cstdint>
 #include <unordered_map>
 
 #include <Eigen/Eigenvalues>
@@ -70,7 +71,8 @@ std::vector<LidarConstraint> buildLidarConstraints(const std::vector<ConstraintK
   } else if (use_p2p) {
     local.used_point_to_plane = true;
     constraints.reserve(f2f.associations.size());
-    for (const F2FAssociation& a : f2f.associations) {
+    for (const std::uint32_t i : f2f.by_query) {  // by query: the factors in the order of earlier versions
+      const F2FAssociation& a = f2f.associations[i];
       const ConstraintKeyframe* k = by_id.at(a.keyframe);
       LidarConstraint c;
       c.factor = makePointToPlaneFactor(a, query_points_r[a.query], newest.motion, k->motion,

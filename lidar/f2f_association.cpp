@@ -67,41 +67,31 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
   }
   for (std::size_t qi = 0; qi < num_queries; ++qi) s.non_finite_query += !finite[qi];
 
-  // Keyframe-major: one kd-tree stays in cache while all queries use it; the
-  // accepted associations are regrouped by query at the end. Keyframes are
-  // independent, so they may be split across threads (each with its own
-  // output and counters, merged below). The per-keyframe lists hold compact
-  // records (map point indices, not coordinates): the full associations are
-  // written once, already grouped, so the ~330-byte records are neither
-  // default-constructed nor copied twice (that memory traffic cost as much
-  // as the plane fits).
-  struct Accepted {
-    std::uint32_t query;
-    std::int32_t neighbor[kMaxF2FNeighbors];
+  // Keyframe-major: one kd-tree stays in cache while all queries use it.
+  // Each accepted association is written once, in that order (writing them
+  // twice, to regroup them by query, cost about as much as the plane fits);
+  // by_query then indexes them by query.
+  // Keyframes are independent, so they may be split across threads, each
+  // keyframe with its own output and counters, concatenated below in
+  // keyframe order: the result does not depend on the thread count.
+  auto associateKeyframe = [&](std::size_t k, F2FStats& st, std::vector<F2FAssociation>& accepted) {
+    F2FAssociation a;
+    int neighbor[kMaxF2FNeighbors];
     double squared_distance[kMaxF2FNeighbors];
-    Plane plane;
-    double thickness;
-    double distance;
-  };
-  std::vector<std::vector<Accepted>> per_keyframe(keyframes.size());
-  auto associateKeyframe = [&](std::size_t k, F2FStats& st) {
-    Accepted c;
     Eigen::Vector3d neighbors[kMaxF2FNeighbors];
     const KeyframeMap& map = *keyframes[k].map;
     const std::vector<Eigen::Vector3d>& map_points = map.points();
-    std::vector<Accepted>& accepted = per_keyframe[k];
-    accepted.reserve(num_queries);
     for (std::size_t qi = 0; qi < num_queries; ++qi) {
       if (!finite[qi]) continue;
       ++st.attempts;
       const Eigen::Vector3d q_k = T_rk_rn[k] * query_points_r[qi];
       // 1. k neighbours, the k-th closer than the gate.
-      const int found = map.nearest(q_k, K, options.max_neighbor_distance, c.neighbor, c.squared_distance);
+      const int found = map.nearest(q_k, K, options.max_neighbor_distance, neighbor, squared_distance);
       if (found < K) {
         ++st.too_few_neighbors;
         continue;
       }
-      for (int j = 0; j < K; ++j) neighbors[j] = map_points[c.neighbor[j]];
+      for (int j = 0; j < K; ++j) neighbors[j] = map_points[neighbor[j]];
       // 2. plane fit (FF-LINS: A m = -1 in the keyframe's LiDAR frame; the
       // sensor centre, the origin, does not lie on a plane it sees).
       const PlaneFitResult fit =
@@ -111,11 +101,7 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
         continue;
       }
       // 3. every neighbour close to the plane.
-      bool thin = true;
-      for (int j = 0; j < K && thin; ++j) {
-        thin = std::abs(fit.plane.distance(neighbors[j])) <= options.max_neighbor_plane_distance;
-      }
-      if (!thin) {
+      if (!(fit.max_abs_distance <= options.max_neighbor_plane_distance)) {
         ++st.thick_plane;
         continue;
       }
@@ -129,29 +115,45 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
         ++st.range_check;
         continue;
       }
-      c.query = static_cast<std::uint32_t>(qi);
-      c.plane = fit.plane;
-      c.thickness = fit.thickness;
-      c.distance = distance;
-      accepted.push_back(c);
+      a.query = static_cast<int>(qi);
+      a.keyframe = keyframes[k].id;
+      a.keyframe_index = static_cast<int>(k);
+      a.num_neighbors = K;
+      for (int j = 0; j < K; ++j) {
+        a.neighbor_indices[j] = static_cast<std::uint32_t>(neighbor[j]);
+        a.neighbor_distances[j] = std::sqrt(squared_distance[j]);
+      }
+      a.plane_r = fit.plane;
+      a.plane_thickness = fit.thickness;
+      a.point_distance = distance;
+      accepted.push_back(a);
       ++st.accepted;
     }
   };
   const std::size_t num_threads =
       std::min<std::size_t>(static_cast<std::size_t>(options.num_threads), std::max<std::size_t>(1, keyframes.size()));
-  std::vector<F2FStats> thread_stats(num_threads);
-  auto worker = [&](std::size_t t) {
-    for (std::size_t k = t; k < keyframes.size(); k += num_threads) associateKeyframe(k, thread_stats[t]);
-  };
+  std::vector<F2FStats> keyframe_stats(keyframes.size());
   if (num_threads == 1) {
-    worker(0);
+    result.associations.reserve(num_queries * keyframes.size());
+    for (std::size_t k = 0; k < keyframes.size(); ++k) associateKeyframe(k, keyframe_stats[k], result.associations);
   } else {
+    std::vector<std::vector<F2FAssociation>> per_keyframe(keyframes.size());
+    auto worker = [&](std::size_t t) {
+      for (std::size_t k = t; k < keyframes.size(); k += num_threads) {
+        per_keyframe[k].reserve(num_queries);
+        associateKeyframe(k, keyframe_stats[k], per_keyframe[k]);
+      }
+    };
     std::vector<std::thread> threads;
     for (std::size_t t = 1; t < num_threads; ++t) threads.emplace_back(worker, t);
     worker(0);
     for (auto& th : threads) th.join();
+    std::size_t total = 0;
+    for (const auto& list : per_keyframe) total += list.size();
+    result.associations.reserve(total);
+    for (const auto& list : per_keyframe) result.associations.insert(result.associations.end(), list.begin(), list.end());
   }
-  for (const F2FStats& st : thread_stats) {
+  for (const F2FStats& st : keyframe_stats) {
     s.attempts += st.attempts;
     s.too_few_neighbors += st.too_few_neighbors;
     s.degenerate_plane += st.degenerate_plane;
@@ -160,33 +162,16 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
     s.range_check += st.range_check;
     s.accepted += st.accepted;
   }
-  // Group by query (keyframes in the given order within a query): each
-  // per-keyframe list is ascending in query, so a K-way merge by cursors.
-  result.query_begin.resize(num_queries + 1);
-  result.associations.reserve(s.accepted);
-  std::vector<std::size_t> cursor(keyframes.size(), 0);
-  for (std::size_t qi = 0; qi < num_queries; ++qi) {
-    result.query_begin[qi] = result.associations.size();
-    for (std::size_t k = 0; k < keyframes.size(); ++k) {
-      const std::vector<Accepted>& accepted = per_keyframe[k];
-      if (cursor[k] == accepted.size() || accepted[cursor[k]].query != qi) continue;
-      const Accepted& c = accepted[cursor[k]++];
-      const std::vector<Eigen::Vector3d>& map_points = keyframes[k].map->points();
-      result.associations.emplace_back();
-      F2FAssociation& a = result.associations.back();
-      a.query = static_cast<int>(qi);
-      a.keyframe = keyframes[k].id;
-      a.num_neighbors = K;
-      for (int j = 0; j < K; ++j) {
-        a.neighbors_r[j] = map_points[c.neighbor[j]];
-        a.neighbor_distances[j] = std::sqrt(c.squared_distance[j]);
-      }
-      a.plane_r = c.plane;
-      a.plane_thickness = c.thickness;
-      a.point_distance = c.distance;
-    }
+  // Group by query, a counting sort: keyframe order is kept within a query
+  // because the associations are in keyframe order.
+  result.query_begin.assign(num_queries + 1, 0);
+  for (const F2FAssociation& a : result.associations) ++result.query_begin[static_cast<std::size_t>(a.query) + 1];
+  for (std::size_t qi = 0; qi < num_queries; ++qi) result.query_begin[qi + 1] += result.query_begin[qi];
+  result.by_query.resize(result.associations.size());
+  std::vector<std::size_t> next(result.query_begin.begin(), result.query_begin.end() - 1);
+  for (std::size_t i = 0; i < result.associations.size(); ++i) {
+    result.by_query[next[static_cast<std::size_t>(result.associations[i].query)]++] = static_cast<std::uint32_t>(i);
   }
-  result.query_begin[num_queries] = result.associations.size();
   return result;
 }
 

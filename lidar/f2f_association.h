@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -54,12 +55,17 @@ struct F2FKeyframe {
 };
 
 struct F2FAssociation {
-  int query = -1;     // index into the query points
-  int keyframe = -1;  // F2FKeyframe::id
+  int query = -1;           // index into the query points
+  int keyframe = -1;        // F2FKeyframe::id
+  int keyframe_index = -1;  // that keyframe's position in the list given to associateFrameToFrame
   int num_neighbors = 0;
-  // Neighbours in r_k, nearest first (the Table VI ranks: 0 = nearest, 1 = second, ...).
-  std::array<Eigen::Vector3d, kMaxF2FNeighbors> neighbors_r;
-  std::array<double, kMaxF2FNeighbors> neighbor_distances{};  // m, to the projected query point
+  // Neighbours, nearest first (the Table VI ranks: 0 = nearest, 1 = second,
+  // ...): indices into the keyframe map's points() (in r_k; neighborPoint()
+  // below), and their distances to the projected query point. Indices, not
+  // coordinates: the record stays 160 bytes, and writing ~20,000 of them per
+  // keyframe is then a fraction of the association's time.
+  std::array<std::uint32_t, kMaxF2FNeighbors> neighbor_indices{};
+  std::array<double, kMaxF2FNeighbors> neighbor_distances{};  // m
   Plane plane_r;                 // the neighbours' plane in r_k (algebraic fit)
   double plane_thickness = 0.0;  // Gamma of the neighbours about plane_r, eq. (6) (for eq. 14)
   double point_distance = 0.0;   // signed distance of the projected query point to plane_r, m
@@ -79,12 +85,25 @@ struct F2FStats {
 };
 
 struct F2FResult {
-  // Accepted associations grouped by query point (ascending), keyframes in
-  // the order given; those of query i are [query_begin[i], query_begin[i+1]).
+  // Accepted associations, keyframe by keyframe in the order given, query
+  // points ascending within a keyframe (the order they are searched in).
+  // They refer to the keyframes' maps (neighbor_indices), which must outlive
+  // them unchanged.
   std::vector<F2FAssociation> associations;
+  // The same grouped by query point: those of query i are
+  // associations[by_query[j]] for j in [query_begin[i], query_begin[i+1]),
+  // keyframes in the order given.
+  std::vector<std::uint32_t> by_query;
   std::vector<std::size_t> query_begin;  // size = number of query points + 1
   F2FStats stats;
 };
+
+// Neighbour `rank` of a, in r_k: a point of its keyframe's map. keyframes is
+// the list given to associateFrameToFrame (and must still be valid).
+inline const Eigen::Vector3d& neighborPoint(const F2FAssociation& a, const std::vector<F2FKeyframe>& keyframes,
+                                            int rank) {
+  return keyframes[static_cast<std::size_t>(a.keyframe_index)].map->points()[a.neighbor_indices[rank]];
+}
 
 // query_points_r: the newest keyframe's query points in its LiDAR frame;
 // T_w_rn: its LiDAR pose (INS prediction); keyframes: every other keyframe.

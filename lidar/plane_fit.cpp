@@ -1,5 +1,6 @@
 #include "lidar/plane_fit.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -130,7 +131,13 @@ PlaneFitResult fitPlane(const Eigen::Vector3d* points, int count, PlaneFitMethod
     result.plane.n = m / m_norm;
     result.plane.d = 1.0 / m_norm - result.plane.n.dot(origin);
   }
-  result.thickness = planeThickness(points, count, result.plane);
+  double sum = 0.0;
+  for (int i = 0; i < count; ++i) {
+    const double eps = result.plane.distance(points[i]);  // eq. (5)
+    sum += eps * eps;
+    result.max_abs_distance = std::max(result.max_abs_distance, std::abs(eps));
+  }
+  result.thickness = sum / count;  // eq. (6), as planeThickness()
   result.status = std::isfinite(result.thickness) ? PlaneFitStatus::kOk : PlaneFitStatus::kNonFinite;
   return result;
 }

@@ -52,6 +52,7 @@ struct PlaneFitResult {
   PlaneFitStatus status = PlaneFitStatus::kTooFewPoints;
   Plane plane;
   double thickness = 0.0;  // Gamma of the fitted points, eq. (6)
+  double max_abs_distance = 0.0;  // the largest |eps_i| of the fitted points, m
   bool ok() const { return status == PlaneFitStatus::kOk; }
 };
 

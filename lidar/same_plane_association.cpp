@@ -3,7 +3,6 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace balins {
 
@@ -97,12 +96,35 @@ std::vector<SamePlaneMeasurement> associateSamePlanePoints(const F2FResult& f2f,
                                 std::to_string(f2f.query_begin.empty() ? 0 : f2f.query_begin.size() - 1) +
                                 " query points, got " + std::to_string(query_points_r.size()));
   }
-  std::unordered_map<int, const F2FKeyframe*> by_id;
-  for (const F2FKeyframe& kf : keyframes) by_id[kf.id] = &kf;
-  if (by_id.count(newest_id)) {
-    throw std::invalid_argument("associateSamePlanePoints: newest keyframe id " + std::to_string(newest_id) +
-                                " is also among the searched keyframes");
+  if (f2f.by_query.size() != f2f.associations.size() || f2f.query_begin.back() != f2f.by_query.size()) {
+    throw std::invalid_argument("associateSamePlanePoints: F2F result's by_query index (" +
+                                std::to_string(f2f.by_query.size()) + " entries) does not cover its " +
+                                std::to_string(f2f.associations.size()) + " associations");
   }
+  for (const F2FKeyframe& kf : keyframes) {
+    if (kf.id == newest_id) {
+      throw std::invalid_argument("associateSamePlanePoints: newest keyframe id " + std::to_string(newest_id) +
+                                  " is also among the searched keyframes");
+    }
+  }
+  // The association's keyframe and neighbour, checked against the list (the
+  // F2F result must come from associateFrameToFrame on these keyframes).
+  auto neighborOf = [&](const F2FAssociation& f, int rank) -> const Eigen::Vector3d& {
+    const bool listed = f.keyframe_index >= 0 && static_cast<std::size_t>(f.keyframe_index) < keyframes.size() &&
+                        keyframes[static_cast<std::size_t>(f.keyframe_index)].id == f.keyframe;
+    if (!listed) {
+      throw std::invalid_argument("associateSamePlanePoints: F2F association to keyframe id " +
+                                  std::to_string(f.keyframe) + " at list position " +
+                                  std::to_string(f.keyframe_index) + ", which is not in the keyframes given");
+    }
+    const KeyframeMap* map = keyframes[static_cast<std::size_t>(f.keyframe_index)].map;
+    if (map == nullptr || f.neighbor_indices[rank] >= map->points().size()) {
+      throw std::invalid_argument("associateSamePlanePoints: F2F association to keyframe id " +
+                                  std::to_string(f.keyframe) + ": neighbour index " +
+                                  std::to_string(f.neighbor_indices[rank]) + " is not a point of its map");
+    }
+    return neighborPoint(f, keyframes, rank);
+  };
 
   SamePlaneStats s;
   std::vector<SamePlaneMeasurement> measurements;
@@ -120,16 +142,21 @@ std::vector<SamePlaneMeasurement> associateSamePlanePoints(const F2FResult& f2f,
     // 1.-2. one neighbour per keyframe of the chosen rank, and the query point last; eq. (8).
     points.clear();
     points_w.clear();
-    for (std::size_t a = begin; a < end; ++a) {
-      const F2FAssociation& f = f2f.associations[a];
-      const auto it = by_id.find(f.keyframe);
-      if (it == by_id.end()) {
-        throw std::invalid_argument("associateSamePlanePoints: F2F association to unknown keyframe id " +
-                                    std::to_string(f.keyframe));
+    for (std::size_t j = begin; j < end; ++j) {
+      if (f2f.by_query[j] >= f2f.associations.size()) {
+        throw std::invalid_argument("associateSamePlanePoints: F2F by_query[" + std::to_string(j) + "] = " +
+                                    std::to_string(f2f.by_query[j]) + " is beyond its " +
+                                    std::to_string(f2f.associations.size()) + " associations");
+      }
+      const F2FAssociation& f = f2f.associations[f2f.by_query[j]];
+      if (f.num_neighbors < 1 || f.num_neighbors > kMaxF2FNeighbors) {
+        throw std::invalid_argument("associateSamePlanePoints: F2F association with " +
+                                    std::to_string(f.num_neighbors) + " neighbours");
       }
       const int rank = selectionRank(options.selection, f.num_neighbors);
-      points.push_back({f.keyframe, f.neighbors_r[rank], f.plane_thickness});
-      points_w.push_back(it->second->T_w_r * f.neighbors_r[rank]);
+      const Eigen::Vector3d& p_r = neighborOf(f, rank);
+      points.push_back({f.keyframe, p_r, f.plane_thickness});
+      points_w.push_back(keyframes[static_cast<std::size_t>(f.keyframe_index)].T_w_r * p_r);
     }
     points.push_back({newest_id, query_points_r[qi], 0.0});
     points_w.push_back(T_w_rn * query_points_r[qi]);

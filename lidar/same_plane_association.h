@@ -90,7 +90,9 @@ double covarianceFromSigmaEps(double sigma_eps);
 double sigmaEpsFromCovariance(double covariance);
 
 // keyframes: the same list given to associateFrameToFrame (their T_w_r must be
-// the poses of eq. 8: T_w_b T_b_r); newest_id / T_w_rn: the newest keyframe.
+// the poses of eq. 8: T_w_b T_b_r; the neighbours are read from their maps);
+// newest_id / T_w_rn: the newest keyframe. Throws std::invalid_argument when
+// f2f does not fit the query points or the keyframes.
 std::vector<SamePlaneMeasurement> associateSamePlanePoints(const F2FResult& f2f,
                                                            const std::vector<Eigen::Vector3d>& query_points_r,
                                                            int newest_id, const Eigen::Isometry3d& T_w_rn,

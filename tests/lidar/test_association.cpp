@@ -123,7 +123,7 @@ TEST_CASE("F2F association finds the true planes of a known scene", "[lidar][ass
     std::sort(brute.begin(), brute.begin() + 5);
     for (int j = 0; j < 5; ++j) {
       REQUIRE(a.neighbor_distances[j] == Approx(brute[j]).epsilon(1e-9));
-      REQUIRE((a.neighbors_r[j] - q_k).norm() == Approx(a.neighbor_distances[j]).epsilon(1e-9));
+      REQUIRE((neighborPoint(a, keyframes, j) - q_k).norm() == Approx(a.neighbor_distances[j]).epsilon(1e-9));
     }
     REQUIRE(std::abs(a.point_distance) < 0.45);
     REQUIRE(a.plane_thickness <= 0.1 * 0.1);
@@ -214,6 +214,7 @@ TEST_CASE("F2F association gives the same result on several threads", "[lidar][a
   const F2FResult three = associateFrameToFrame(w.query_r, w.newestPose(), keyframes, threaded);
   REQUIRE(one.associations.size() == three.associations.size());
   CHECK(one.query_begin == three.query_begin);
+  CHECK(one.by_query == three.by_query);
   CHECK(one.stats.summary() == three.stats.summary());
   for (std::size_t i = 0; i < one.associations.size(); ++i) {
     REQUIRE(one.associations[i].query == three.associations[i].query);
@@ -261,20 +262,23 @@ TEST_CASE("F2F association equals a brute-force reference, queries beyond the ga
       F2FAssociation a;
       a.query = static_cast<int>(qi);
       a.keyframe = keyframes[k].id;
+      a.keyframe_index = static_cast<int>(k);
       a.num_neighbors = 5;
+      std::array<Eigen::Vector3d, 5> neighbors;
       for (int j = 0; j < 5; ++j) {
-        a.neighbors_r[j] = pts[all[j].second];
+        neighbors[j] = pts[all[j].second];
+        a.neighbor_indices[j] = static_cast<std::uint32_t>(all[j].second);
         a.neighbor_distances[j] = std::sqrt(all[j].first);
       }
       const PlaneFitResult fit =
-          fitPlane(a.neighbors_r.data(), 5, PlaneFitMethod::kAlgebraic, Eigen::Vector3d::Zero(), o.plane_fit);
+          fitPlane(neighbors.data(), 5, PlaneFitMethod::kAlgebraic, Eigen::Vector3d::Zero(), o.plane_fit);
       if (!fit.ok()) {
         ++ref.degenerate_plane;
         continue;
       }
       bool thin = true;
       for (int j = 0; j < 5; ++j) {
-        thin = thin && std::abs(fit.plane.distance(a.neighbors_r[j])) <= o.max_neighbor_plane_distance;
+        thin = thin && std::abs(fit.plane.distance(neighbors[j])) <= o.max_neighbor_plane_distance;
       }
       if (!thin) {
         ++ref.thick_plane;
@@ -310,15 +314,18 @@ TEST_CASE("F2F association equals a brute-force reference, queries beyond the ga
   CHECK(f2f.stats.point_too_far == ref.point_too_far);
   CHECK(f2f.stats.range_check == ref.range_check);
   REQUIRE(f2f.associations.size() == expected.size());
+  REQUIRE(f2f.by_query.size() == expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
-    const F2FAssociation& a = f2f.associations[i];
+    // expected is grouped by query, keyframes in order: by_query's order.
+    const F2FAssociation& a = f2f.associations[f2f.by_query[i]];
     const F2FAssociation& e = expected[i];
     REQUIRE(a.query == e.query);
     REQUIRE(a.keyframe == e.keyframe);
+    REQUIRE(a.keyframe_index == e.keyframe_index);
     for (int j = 0; j < 5; ++j) {
-      // The same map points (bit for bit: both are copies of points()), the
-      // same distances up to the rounding of the two formulas.
-      REQUIRE(a.neighbors_r[j] == e.neighbors_r[j]);
+      // The same map points, the same distances up to the rounding of the
+      // two formulas.
+      REQUIRE(a.neighbor_indices[j] == e.neighbor_indices[j]);
       REQUIRE(a.neighbor_distances[j] == Approx(e.neighbor_distances[j]).epsilon(1e-12));
     }
     // Same neighbours in the same order into the same fit: the same plane.
@@ -329,7 +336,7 @@ TEST_CASE("F2F association equals a brute-force reference, queries beyond the ga
   }
   for (std::size_t qi = 0; qi < w.query_r.size(); ++qi) {
     for (std::size_t i = f2f.query_begin[qi]; i < f2f.query_begin[qi + 1]; ++i) {
-      REQUIRE(f2f.associations[i].query == static_cast<int>(qi));
+      REQUIRE(f2f.associations[f2f.by_query[i]].query == static_cast<int>(qi));
     }
   }
 }
@@ -346,17 +353,35 @@ struct HandWindow {
   Eigen::Isometry3d T_w_rn;              // newest (id K)
   std::vector<Eigen::Vector3d> query_r;
   F2FResult f2f;
-  std::vector<std::array<Eigen::Vector3d, 5>> neighbors_w;  // per keyframe
+  std::vector<std::array<Eigen::Vector3d, 5>> neighbors_w;  // per keyframe, on the plane
+  std::vector<std::array<Eigen::Vector3d, 5>> neighbors_r;  // the same in r_k, as in the maps (lift() moves them)
+  std::vector<KeyframeMap> maps;                            // keyframe k's map: its 5 neighbours
   std::vector<F2FKeyframe> keyframes() const {
     std::vector<F2FKeyframe> k;
-    for (std::size_t i = 0; i < T_w_r.size(); ++i) k.push_back({static_cast<int>(i), nullptr, T_w_r[i]});
+    for (std::size_t i = 0; i < T_w_r.size(); ++i) k.push_back({static_cast<int>(i), &maps[i], T_w_r[i]});
     return k;
   }
   int newestId() const { return static_cast<int>(T_w_r.size()); }
+  // Keyframe k's map from neighbors_r[k] (a 1 mm voxel filter keeps every
+  // point, bit for bit), and its association pointed at those map points.
+  void buildMap(int k) {
+    KeyframeMapOptions o;
+    o.voxel_size = 1e-3;
+    maps[k] = KeyframeMap(o);
+    maps[k].addPoints({neighbors_r[k].begin(), neighbors_r[k].end()}, Eigen::Isometry3d::Identity());
+    maps[k].build();
+    const std::vector<Eigen::Vector3d>& pts = maps[k].points();
+    REQUIRE(pts.size() == 5);
+    for (int j = 0; j < 5; ++j) {
+      const auto it = std::find(pts.begin(), pts.end(), neighbors_r[k][j]);
+      REQUIRE(it != pts.end());
+      f2f.associations[k].neighbor_indices[j] = static_cast<std::uint32_t>(it - pts.begin());
+    }
+  }
   // Moves neighbour `rank` of keyframe k off the plane by dz (m).
   void lift(int k, int rank, double dz) {
-    f2f.associations[k].neighbors_r[rank] =
-        T_w_r[k].inverse() * (neighbors_w[k][rank] + Eigen::Vector3d(0, 0, dz));
+    neighbors_r[k][rank] = T_w_r[k].inverse() * (neighbors_w[k][rank] + Eigen::Vector3d(0, 0, dz));
+    buildMap(k);
   }
 };
 
@@ -374,19 +399,24 @@ HandWindow makeHandWindow(int K, std::uint32_t seed) {
     F2FAssociation a;
     a.query = 0;
     a.keyframe = k;
+    a.keyframe_index = k;
     a.num_neighbors = 5;
-    std::array<Eigen::Vector3d, 5> nw;
+    std::array<Eigen::Vector3d, 5> nw, nr;
     for (int j = 0; j < 5; ++j) {
       const double angle = 1.3 * j + 0.7 * k;  // spread in direction, per keyframe too
       nw[j] = q_w + 0.1 * (j + 1) * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
-      a.neighbors_r[j] = h.T_w_r[k].inverse() * nw[j];
+      nr[j] = h.T_w_r[k].inverse() * nw[j];
       a.neighbor_distances[j] = 0.1 * (j + 1);
     }
     a.plane_thickness = (k + 1) * 1e-5;
     h.neighbors_w.push_back(nw);
+    h.neighbors_r.push_back(nr);
     h.f2f.associations.push_back(a);
   }
+  h.maps.resize(static_cast<std::size_t>(K));
+  for (int k = 0; k < K; ++k) h.buildMap(k);
   h.f2f.query_begin.push_back(h.f2f.associations.size());
+  for (std::size_t i = 0; i < h.f2f.associations.size(); ++i) h.f2f.by_query.push_back(static_cast<std::uint32_t>(i));
   return h;
 }
 
@@ -416,7 +446,7 @@ TEST_CASE("same-plane selection picks the neighbour of the right rank", "[lidar]
     REQUIRE(m.points.size() == 9);
     for (int k = 0; k < 8; ++k) {
       CHECK(m.points[k].keyframe == k);
-      CHECK((m.points[k].p_r - h.f2f.associations[k].neighbors_r[rank]).norm() == 0.0);
+      CHECK((m.points[k].p_r - h.neighbors_r[k][rank]).norm() == 0.0);
       // ... whose distance to the query point is 0.1 (rank + 1) m.
       CHECK((h.T_w_r[k] * m.points[k].p_r - h.T_w_rn * h.query_r[0]).norm() ==
             Approx(0.1 * (rank + 1)).epsilon(1e-12));
@@ -473,7 +503,7 @@ TEST_CASE("same-plane culling removes outliers injected at known points", "[lida
     // Precondition: how far the lifted point ends up from the plane fitted
     // with it (the fit absorbs part of the lift: leverage).
     std::vector<Eigen::Vector3d> pts;
-    for (int k = 0; k < 8; ++k) pts.push_back(h.T_w_r[k] * h.f2f.associations[k].neighbors_r[0]);
+    for (int k = 0; k < 8; ++k) pts.push_back(h.T_w_r[k] * h.neighbors_r[k][0]);
     pts.push_back(h.T_w_rn * h.query_r[0]);
     const PlaneFitResult fit = fitPlane(pts.data(), 9, PlaneFitMethod::kAlgebraic, h.T_w_rn.translation());
     REQUIRE(fit.ok());
@@ -508,6 +538,26 @@ TEST_CASE("same-plane culling removes outliers injected at known points", "[lida
     CHECK(m.empty());
     CHECK(stats.too_few_keyframes == 1);
   }
+  SECTION("an F2F result that does not fit its keyframes is refused, naming what is wrong") {
+    HandWindow h = makeHandWindow(6, 19);
+    auto call = [&] {
+      return associateSamePlanePoints(h.f2f, h.query_r, h.newestId(), h.T_w_rn, h.keyframes(), {}, &stats);
+    };
+    REQUIRE(call().size() == 1);
+    h.f2f.by_query.pop_back();
+    CHECK_THROWS_WITH(call(), Catch::Contains("by_query"));
+    h.f2f.by_query.push_back(6);  // one past the 6 associations
+    CHECK_THROWS_WITH(call(), Catch::Contains("by_query[5] = 6"));
+    h.f2f.by_query.back() = 5;
+    h.f2f.associations[2].keyframe_index = 3;  // another keyframe's place in the list
+    CHECK_THROWS_WITH(call(), Catch::Contains("keyframe id 2 at list position 3"));
+    h.f2f.associations[2].keyframe_index = 2;
+    h.f2f.associations[4].neighbor_indices.fill(5);  // its map has points 0..4
+    CHECK_THROWS_WITH(call(), Catch::Contains("neighbour index 5"));
+    h.buildMap(4);
+    h.f2f.associations[1].num_neighbors = 0;
+    CHECK_THROWS_WITH(call(), Catch::Contains("with 0 neighbours"));
+  }
 }
 
 TEST_CASE("F2F + same-plane association on the room: true planes, eq. (14), small BA residuals",
@@ -533,9 +583,10 @@ TEST_CASE("F2F + same-plane association on the room: true planes, eq. (14), smal
     // Eq. (14) recomputed from the F2F associations of the kept keyframes.
     double sum = 0.0;
     int count = 0;
-    for (std::size_t a = f2f.query_begin[m.query]; a < f2f.query_begin[m.query + 1]; ++a) {
-      if (hasKeyframe(m, f2f.associations[a].keyframe)) {
-        sum += f2f.associations[a].plane_thickness * f2f.associations[a].plane_thickness;
+    for (std::size_t j = f2f.query_begin[m.query]; j < f2f.query_begin[m.query + 1]; ++j) {
+      const F2FAssociation& a = f2f.associations[f2f.by_query[j]];
+      if (hasKeyframe(m, a.keyframe)) {
+        sum += a.plane_thickness * a.plane_thickness;
         ++count;
       }
     }

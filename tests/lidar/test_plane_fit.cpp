@@ -47,6 +47,7 @@ TEST_CASE("thickness (eq. 6) on a hand-computed case, and the algebraic fit's bi
   CHECK(std::abs(tls.plane.n.z()) == Approx(1.0).epsilon(1e-12));
   CHECK(-tls.plane.d / tls.plane.n.z() == Approx(z0).epsilon(1e-12));
   CHECK(tls.thickness == Approx(e * e).epsilon(1e-12));
+  CHECK(tls.max_abs_distance == Approx(e).epsilon(1e-12));  // every point e off the plane
   // Algebraic with origin 0: by symmetry m = (0, 0, mz), minimizing
   // sum (mz z_i + 1)^2 gives mz = -sum z_i / sum z_i^2 = -z0 / (z0^2 + e^2):
   // the plane z = z0 + e^2 / z0, Gamma = e^2 + e^4 / z0^2.
@@ -55,6 +56,7 @@ TEST_CASE("thickness (eq. 6) on a hand-computed case, and the algebraic fit's bi
   CHECK(-alg.plane.d / alg.plane.n.z() == Approx(z0 + e * e / z0).epsilon(1e-12));
   CHECK(alg.thickness == Approx(e * e + e * e * e * e / (z0 * z0)).epsilon(1e-12));
   CHECK(planeThickness(pts.data(), 4, alg.plane) == Approx(alg.thickness).epsilon(1e-15));
+  CHECK(alg.max_abs_distance == Approx(e + e * e / z0).epsilon(1e-12));  // the points at z0 - e
 }
 
 TEST_CASE("degenerate neighbourhoods are rejected, never NaN", "[lidar][plane_fit]") {
