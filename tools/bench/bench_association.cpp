@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <functional>
 #include <limits>
@@ -43,6 +44,21 @@ double threadCpuMs() {
   timespec ts;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return 1e3 * ts.tv_sec + 1e-6 * ts.tv_nsec;
+}
+
+// Clock indicator: a chain of dependent integer adds runs at one add per
+// cycle, so adds per ns approximate the core clock in GHz. A virtual
+// machine's clock varies (2.0-3.6 GHz measured on the 2-core CI machine
+// kind within minutes): the times are printed next to it.
+double clockIndicatorGHz() {
+  std::uint64_t x = 0;
+  const long n = 100000000;
+  const double c0 = threadCpuMs();
+  for (long i = 0; i < n; ++i) {
+    x += 1;
+    asm volatile("" : "+r"(x));  // keeps the chain: the compiler cannot fold the adds
+  }
+  return static_cast<double>(n) / ((threadCpuMs() - c0) * 1e6);
 }
 
 // Median over repetitions of the thread CPU time; the median wall time of
@@ -112,6 +128,7 @@ using StockTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adapt
 
 int main(int argc, char** argv) {
   const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 15;
+  const double clock_before_ghz = clockIndicatorGHz();
   const int num_maps = 10, frames_per_map = 5, points_per_frame = 24000;
   std::mt19937 rng(1);
   const Hall hall;
@@ -261,6 +278,7 @@ int main(int argc, char** argv) {
   const double eval_paper_ms = evaluateAll(BaJacobian::kPaper);
   const double eval_exact_ms = evaluateAll(BaJacobian::kWithPlaneTerms);
 
+  const double clock_after_ghz = clockIndicatorGHz();
   const double total_ms = query_ms + f2f_ms + same_plane_ms + factor_ms;
   const double total_wall_ms = query_wall_ms + f2f_wall_ms + same_plane_wall_ms + factor_wall_ms;
   std::printf("bench_association: one keyframe, single thread, median of %d runs, thread CPU time\n", repetitions);
@@ -282,6 +300,11 @@ int main(int argc, char** argv) {
               factor_wall_ms);
   std::printf("  TOTAL association                       %8.3f   %8.3f   (target < 10 ms CPU)\n", total_ms,
               total_wall_ms);
+  std::printf("  clock indicator %.2f GHz before the stages, %.2f GHz after (dependent adds per ns; below ~3 GHz the\n"
+              "  machine was throttled or shared, and the times above are long)\n",
+              clock_before_ghz, clock_after_ghz);
+  std::printf("  F2F per (query, keyframe) pair: %.0f ns, of which 5-NN %.0f ns\n", 1e6 * f2f_ms / f2f.stats.attempts,
+              1e6 * knn_ms / f2f.stats.attempts);
   std::printf("  baseline: stock nanoflann 5-NN search   %8.3f   (bounded/stock = %.2f)\n", stock_ms,
               knn_ms / stock_ms);
   std::printf("  not part of the association:\n");
