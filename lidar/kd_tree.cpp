@@ -239,7 +239,16 @@ int KdTree3d::nearest(const Eigen::Vector3d& q, int k, double max_squared_distan
   }
   if (points_.empty() || !q.allFinite() || !(max_squared_distance > 0.0)) return 0;
   if (!(q.cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
-    throw std::invalid_argument("KdTree3d::nearest: the query is farther than 1e15 m from the origin");
+    // Beyond the float-safe range: exact only when the gate excludes every
+    // point (the usual case: a query from a diverged pose).
+    double box_distance = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double e = std::max({box_low_[a] - q[a], q[a] - box_high_[a], 0.0});
+      box_distance += e * e;
+    }
+    if (box_distance >= max_squared_distance) return 0;
+    throw std::invalid_argument("KdTree3d::nearest: the query is farther than 1e15 m from the origin and the gate "
+                                "reaches the points");
   }
   std::uint32_t found[kMaxK];
   int count = 0;

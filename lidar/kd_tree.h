@@ -42,7 +42,8 @@ class KdTree3d {
   // The k nearest points of q (1 <= k <= kMaxK, else std::invalid_argument)
   // closer than sqrt(max_squared_distance): their indices into points() and
   // squared distances, nearest first. Returns how many (0 for a non-finite
-  // q; std::invalid_argument for one beyond kMaxCoordinate). Exact, except that two points whose squared distances round to the
+  // q, or one beyond kMaxCoordinate whose gate reaches no point; a query
+  // beyond it whose gate does throws std::invalid_argument). Exact, except that two points whose squared distances round to the
   // same float (relative difference < 6e-8) may be taken in either order.
   // Thread-safe: const, no shared scratch.
   int nearest(const Eigen::Vector3d& q, int k, double max_squared_distance, std::uint32_t* indices,

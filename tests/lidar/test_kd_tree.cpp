@@ -117,7 +117,9 @@ TEST_CASE("kd-tree bad input: non-finite points and queries, k out of range, an 
   CHECK(tree.nearest(Eigen::Vector3d(std::nan(""), 0, 0), 2, 1.0, indices, d2) == 0);
   CHECK(tree.nearest(Eigen::Vector3d(std::numeric_limits<double>::infinity(), 0, 0), 2, 1.0, indices, d2) == 0);
   CHECK(tree.nearest(Eigen::Vector3d::Zero(), 2, std::nan(""), indices, d2) == 0);
-  CHECK_THROWS_WITH(tree.nearest(Eigen::Vector3d(0, -2e15, 0), 2, 1.0, indices, d2),
+  // Beyond 1e15 m: no neighbour within an ordinary gate, an error for a gate that reaches the points.
+  CHECK(tree.nearest(Eigen::Vector3d(0, -2e15, 0), 2, 1.0, indices, d2) == 0);
+  CHECK_THROWS_WITH(tree.nearest(Eigen::Vector3d(0, -2e15, 0), 2, 1e31, indices, d2),
                     Catch::Contains("farther than 1e15 m"));
   CHECK_THROWS_WITH(tree.nearest(Eigen::Vector3d::Zero(), 0, 1.0, indices, d2), Catch::Contains("k must be in"));
   CHECK_THROWS_WITH(tree.nearest(Eigen::Vector3d::Zero(), 65, 1.0, indices, d2), Catch::Contains("got 65"));
