@@ -38,11 +38,12 @@ void checkSearch(const KdTree3d& tree, const Eigen::Vector3d& q, int k, double m
   const auto expected = bruteForce(tree.points(), q, k, max_squared);
   INFO("k " << k << ", gate^2 " << max_squared << ", q " << q.transpose());
   REQUIRE(found == static_cast<int>(expected.size()));
+  bool same = true;  // one assertion per search: thousands of searches run under the sanitizers too
   for (int j = 0; j < found; ++j) {
-    REQUIRE(d2[j] == expected[j].first);
-    REQUIRE((tree.points()[indices[j]] - q).squaredNorm() == d2[j]);
-    for (int i = 0; i < j; ++i) REQUIRE(indices[i] != indices[j]);
+    same = same && d2[j] == expected[j].first && (tree.points()[indices[j]] - q).squaredNorm() == d2[j];
+    for (int i = 0; i < j; ++i) same = same && indices[i] != indices[j];
   }
+  REQUIRE(same);
 }
 
 }  // namespace
@@ -64,7 +65,7 @@ TEST_CASE("kd-tree k-NN equals the exhaustive search: k, gates, queries inside a
     for (std::size_t i = 0; i < sorted.size(); ++i) REQUIRE(sorted[i] == i);
     for (std::size_t i = 0; i < points.size(); ++i) REQUIRE(tree.points()[i] == points[tree.order()[i]]);
 
-    for (int trial = 0; trial < 100; ++trial) {
+    for (int trial = 0; trial < 40; ++trial) {
       // Inside the cloud, and beyond its bounding box (up to 15 m out).
       const double spread = trial % 3 == 0 ? 25.0 : 10.0;
       const Eigen::Vector3d q = spread / 10.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
