@@ -25,17 +25,20 @@ const char* toString(PlaneFitStatus status) {
   return "unknown";
 }
 
-double planeThickness(const Eigen::Vector3d* points, int count, const Plane& plane) {
-  if (count <= 0) return 0.0;
+namespace {
+
+// Gamma (eq. 6) of points about plane, and the largest |eps_i| (count > 0).
+double thicknessAndLargestDistance(const Eigen::Vector3d* points, int count, const Plane& plane,
+                                   double* max_abs_distance) {
   double sum = 0.0;
+  *max_abs_distance = 0.0;
   for (int i = 0; i < count; ++i) {
     const double eps = plane.distance(points[i]);  // eq. (5)
     sum += eps * eps;
+    *max_abs_distance = std::max(*max_abs_distance, std::abs(eps));
   }
   return sum / count;  // eq. (6)
 }
-
-namespace {
 
 // Shape test on the centered scatter C (eigenvalues l0 <= l1 <= l2) without
 // an eigen-decomposition: with tr = l0 + l1 + l2 and c2 = l0 l1 + l0 l2 + l1 l2
@@ -52,6 +55,12 @@ bool spreadsInTwoDirections(const Eigen::Matrix3d& C, const PlaneFitOptions& opt
 }
 
 }  // namespace
+
+double planeThickness(const Eigen::Vector3d* points, int count, const Plane& plane) {
+  if (count <= 0) return 0.0;
+  double max_abs_distance;
+  return thicknessAndLargestDistance(points, count, plane, &max_abs_distance);
+}
 
 PlaneFitResult fitPlane(const Eigen::Vector3d* points, int count, PlaneFitMethod method, const Eigen::Vector3d& origin,
                         const PlaneFitOptions& options) {
@@ -131,13 +140,7 @@ PlaneFitResult fitPlane(const Eigen::Vector3d* points, int count, PlaneFitMethod
     result.plane.n = m / m_norm;
     result.plane.d = 1.0 / m_norm - result.plane.n.dot(origin);
   }
-  double sum = 0.0;
-  for (int i = 0; i < count; ++i) {
-    const double eps = result.plane.distance(points[i]);  // eq. (5)
-    sum += eps * eps;
-    result.max_abs_distance = std::max(result.max_abs_distance, std::abs(eps));
-  }
-  result.thickness = sum / count;  // eq. (6), as planeThickness()
+  result.thickness = thicknessAndLargestDistance(points, count, result.plane, &result.max_abs_distance);
   result.status = std::isfinite(result.thickness) ? PlaneFitStatus::kOk : PlaneFitStatus::kNonFinite;
   return result;
 }
