@@ -22,12 +22,13 @@
 namespace balins {
 namespace {
 
-// nanoflann dataset adaptor over the caller's points (double: the split
-// values are then exact bounds of the double coordinates searched).
+// nanoflann dataset adaptor over double points (the split values are then
+// exact bounds of the coordinates searched).
 struct PointCloud {
-  const std::vector<Eigen::Vector3d>* points;
-  std::size_t kdtree_get_point_count() const { return points->size(); }
-  double kdtree_get_pt(std::size_t index, std::size_t dim) const { return (*points)[index][dim]; }
+  const Eigen::Vector3d* points;
+  std::size_t count;
+  std::size_t kdtree_get_point_count() const { return count; }
+  double kdtree_get_pt(std::size_t index, std::size_t dim) const { return points[index][dim]; }
   template <class BoundingBox>
   bool kdtree_get_bbox(BoundingBox&) const {
     return false;
@@ -60,13 +61,12 @@ constexpr double kKeyRoundUp = 1.0 + 1.0 / (1 << 23);
 
 }  // namespace
 
+// Over KdTree3d::points_, whose buffer stays put when the tree is moved.
 struct KdTree3d::Fallback {
-  std::vector<Eigen::Vector3d> points;  // before tree: the tree refers to them
-  PointCloud cloud;
+  PointCloud cloud;  // before tree: the tree refers to it
   NanoflannTree tree;
-  Fallback(const std::vector<Eigen::Vector3d>& p, int leaf_size)
-      : points(p),
-        cloud{&points},
+  Fallback(const std::vector<Eigen::Vector3d>& points, int leaf_size)
+      : cloud{points.data(), points.size()},
         tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<std::size_t>(leaf_size))) {}
 };
 
@@ -89,15 +89,14 @@ KdTree3d::KdTree3d(const std::vector<Eigen::Vector3d>& points, int leaf_size) {
   if (points.empty()) return;
 
 #if BALINS_FLAT_KD_TREE
-  const PointCloud cloud{&points};
+  const PointCloud cloud{points.data(), points.size()};
   const NanoflannTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<std::size_t>(leaf_size)));
   // Points in the tree's leaf order (vAcc: tree position -> input index), so
   // a leaf's points are one contiguous run.
-  order_.assign(tree.vAcc.begin(), tree.vAcc.end());
-  points_.resize(order_.size());
+  points_.resize(points.size());
   for (int a = 0; a < 3; ++a) box_low_[a] = box_high_[a] = points[0][a];
-  for (std::size_t i = 0; i < order_.size(); ++i) {
-    points_[i] = points[order_[i]];
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    points_[i] = points[tree.vAcc[i]];
     for (int a = 0; a < 3; ++a) {
       box_low_[a] = std::min(box_low_[a], points_[i][a]);
       box_high_[a] = std::max(box_high_[a], points_[i][a]);
@@ -134,9 +133,15 @@ KdTree3d::KdTree3d(const std::vector<Eigen::Vector3d>& points, int leaf_size) {
   }
 #else
   points_ = points;
-  order_.resize(points.size());
-  for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<std::uint32_t>(i);
-  fallback_ = std::make_unique<Fallback>(points, leaf_size);
+  for (int a = 0; a < 3; ++a) {
+    box_low_[a] = points_[0][a];
+    box_high_[a] = points_[0][a];
+    for (const Eigen::Vector3d& p : points_) {
+      box_low_[a] = std::min(box_low_[a], p[a]);
+      box_high_[a] = std::max(box_high_[a], p[a]);
+    }
+  }
+  fallback_ = std::make_unique<Fallback>(points_, leaf_size);
 #endif
 }
 
@@ -167,6 +172,16 @@ KdTree3d::KdTree3d(const std::vector<Eigen::Vector3d>& points, int leaf_size) {
 // leaf's scan, a bit mask of the points below the k-th distance, prefetching
 // deferred nodes, 16-byte nodes with float bounds, float points, two
 // searches interleaved, leaf sizes 12-40.
+double KdTree3d::boxOffsets(const Eigen::Vector3d& q, double* offset) const {
+  double sum = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double e = std::max({box_low_[a] - q[a], q[a] - box_high_[a], 0.0});
+    offset[a] = e * e;
+    sum += offset[a];
+  }
+  return sum;
+}
+
 template <int kFixed>
 void KdTree3d::walk(const Eigen::Vector3d& q, int k_runtime, std::uint64_t* keys) const {
   const int k = kFixed > 0 ? kFixed : k_runtime;
@@ -186,12 +201,7 @@ void KdTree3d::walk(const Eigen::Vector3d& q, int k_runtime, std::uint64_t* keys
   int size = 1;
   Deferred& root = stack[0];
   root.node = 0;
-  root.mindist = 0.0;
-  for (int a = 0; a < 3; ++a) {  // the query's offset from the points' bounding box
-    const double e = q[a] < box_low_[a] ? q[a] - box_low_[a] : (q[a] > box_high_[a] ? q[a] - box_high_[a] : 0.0);
-    root.offset[a] = e * e;
-    root.mindist += e * e;
-  }
+  root.mindist = boxOffsets(q, root.offset);
   const Node* nodes = nodes_.data();
   const Eigen::Vector3d* points = points_.data();
   const double qx = q.x(), qy = q.y(), qz = q.z();
@@ -241,12 +251,8 @@ int KdTree3d::nearest(const Eigen::Vector3d& q, int k, double max_squared_distan
   if (!(q.cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
     // Beyond the float-safe range: exact only when the gate excludes every
     // point (the usual case: a query from a diverged pose).
-    double box_distance = 0.0;
-    for (int a = 0; a < 3; ++a) {
-      const double e = std::max({box_low_[a] - q[a], q[a] - box_high_[a], 0.0});
-      box_distance += e * e;
-    }
-    if (box_distance >= max_squared_distance) return 0;
+    double offset[3];
+    if (boxOffsets(q, offset) >= max_squared_distance) return 0;
     throw std::invalid_argument("KdTree3d::nearest: the query is farther than 1e15 m from the origin and the gate "
                                 "reaches the points");
   }

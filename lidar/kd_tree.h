@@ -26,15 +26,13 @@ class KdTree3d {
   KdTree3d();
   // Indexes a copy of points (finite, within kMaxCoordinate of the origin,
   // fewer than 2^32 - 1; throws std::invalid_argument otherwise),
-  // reordered: points()[i] is input[order()[i]]. The order is the leaves'
-  // order, spatially coherent.
+  // reordered into the leaves' order (spatially coherent).
   KdTree3d(const std::vector<Eigen::Vector3d>& points, int leaf_size);
   ~KdTree3d();
   KdTree3d(KdTree3d&&) noexcept;
   KdTree3d& operator=(KdTree3d&&) noexcept;
 
   const std::vector<Eigen::Vector3d>& points() const { return points_; }
-  const std::vector<std::uint32_t>& order() const { return order_; }
   // Nodes on the longest root-to-leaf path (0 when nanoflann's own search
   // is used, see kd_tree.cpp).
   int depth() const { return depth_; }
@@ -69,6 +67,9 @@ class KdTree3d {
   };
   struct Fallback;  // nanoflann's own search, for versions whose tree layout is not known here
 
+  // The query's squared offsets from the points' bounding box per
+  // coordinate, and their sum (the squared distance to the box).
+  double boxOffsets(const Eigen::Vector3d& q, double* offset) const;
   template <int kFixed>
   void walk(const Eigen::Vector3d& q, int k, std::uint64_t* keys) const;
 
@@ -76,7 +77,6 @@ class KdTree3d {
   std::vector<Eigen::Vector3d> points_;
   double box_low_[3] = {0, 0, 0}, box_high_[3] = {0, 0, 0};
   int depth_ = 0;  // longest root-to-leaf path, in nodes: bounds the walk's stack
-  std::vector<std::uint32_t> order_;
   std::unique_ptr<Fallback> fallback_;
 };
 

@@ -59,11 +59,14 @@ TEST_CASE("kd-tree k-NN equals the exhaustive search: k, gates, queries inside a
   for (const int leaf_size : {1, 8, 20}) {
     const KdTree3d tree(points, leaf_size);
     REQUIRE(tree.points().size() == points.size());
-    // points() is the input reordered by order().
-    std::vector<std::uint32_t> sorted = tree.order();
-    std::sort(sorted.begin(), sorted.end());
-    for (std::size_t i = 0; i < sorted.size(); ++i) REQUIRE(sorted[i] == i);
-    for (std::size_t i = 0; i < points.size(); ++i) REQUIRE(tree.points()[i] == points[tree.order()[i]]);
+    // points() is the input reordered.
+    auto lexicographic = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+    };
+    std::vector<Eigen::Vector3d> stored = tree.points(), input = points;
+    std::sort(stored.begin(), stored.end(), lexicographic);
+    std::sort(input.begin(), input.end(), lexicographic);
+    REQUIRE(stored == input);
 
     for (int trial = 0; trial < 40; ++trial) {
       // Inside the cloud, and beyond its bounding box (up to 15 m out).
