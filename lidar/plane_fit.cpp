@@ -30,27 +30,62 @@ namespace {
 // Gamma (eq. 6) of points about plane, and the largest |eps_i| (count > 0).
 double thicknessAndLargestDistance(const Eigen::Vector3d* points, int count, const Plane& plane,
                                    double* max_abs_distance) {
-  double sum = 0.0;
-  *max_abs_distance = 0.0;
+  double sum = 0.0, largest = 0.0;
   for (int i = 0; i < count; ++i) {
     const double eps = plane.distance(points[i]);  // eq. (5)
     sum += eps * eps;
-    *max_abs_distance = std::max(*max_abs_distance, std::abs(eps));
+    largest = std::max(largest, std::abs(eps));
   }
+  *max_abs_distance = largest;
   return sum / count;  // eq. (6)
 }
 
-// Shape test on the centered scatter C (eigenvalues l0 <= l1 <= l2) without
-// an eigen-decomposition: with tr = l0 + l1 + l2 and c2 = l0 l1 + l0 l2 + l1 l2
-// (the sum of the principal 2x2 minors),
+// Sums over q = p - origin of q q^T (symmetric: six entries) and of q: the
+// normal equations of the algebraic fit, and, divided by N, the moments from
+// which the centered scatter follows. In scalars: the Eigen 3x3 expressions
+// this replaces computed all nine entries and were not all inlined (GCC 12).
+struct Moments {
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  double x = 0, y = 0, z = 0;
+  bool allFinite() const {
+    return std::isfinite(xx) && std::isfinite(xy) && std::isfinite(xz) && std::isfinite(yy) && std::isfinite(yz) &&
+           std::isfinite(zz) && std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+  }
+};
+
+Moments momentsAbout(const Eigen::Vector3d* points, int count, const Eigen::Vector3d& origin) {
+  Moments s;
+  for (int i = 0; i < count; ++i) {
+    const double qx = points[i].x() - origin.x(), qy = points[i].y() - origin.y(), qz = points[i].z() - origin.z();
+    s.xx += qx * qx;
+    s.xy += qx * qy;
+    s.xz += qx * qz;
+    s.yy += qy * qy;
+    s.yz += qy * qz;
+    s.zz += qz * qz;
+    s.x += qx;
+    s.y += qy;
+    s.z += qz;
+  }
+  return s;
+}
+
+// Shape test on the centered scatter C = M / N - c c^T, c = b / N
+// (eigenvalues l0 <= l1 <= l2) without an eigen-decomposition: with
+// tr = l0 + l1 + l2 and c2 = l0 l1 + l0 l2 + l1 l2 (the sum of the principal
+// 2x2 minors),
 //   l2 <= tr <= 3 l2   and   l1 l2 <= c2 <= 3 l1 l2,
 // so c2 / tr^2 lies in [l1 / (9 l2), 3 l1 / l2]: a scale-free measure of the
 // second spread, within a factor 9 of l1 / l2. Collinear points give c2 ~ 0,
-// repeated points tr ~ 0.
-bool spreadsInTwoDirections(const Eigen::Matrix3d& C, const PlaneFitOptions& options) {
-  const double tr = C.trace();
-  const double c2 = C(0, 0) * C(1, 1) - C(0, 1) * C(0, 1) + C(0, 0) * C(2, 2) - C(0, 2) * C(0, 2) +
-                    C(1, 1) * C(2, 2) - C(1, 2) * C(1, 2);
+// repeated points tr ~ 0. Computing C from the uncentered sums costs
+// ~eps |q|^2 / l1 relative (1e-10 for 100 m ranges and 1 cm spreads), ample
+// for this test.
+bool spreadsInTwoDirections(const Moments& s, double inv_count, const PlaneFitOptions& options) {
+  const double cx = s.x * inv_count, cy = s.y * inv_count, cz = s.z * inv_count;
+  const double xx = s.xx * inv_count - cx * cx, xy = s.xy * inv_count - cx * cy, xz = s.xz * inv_count - cx * cz;
+  const double yy = s.yy * inv_count - cy * cy, yz = s.yz * inv_count - cy * cz, zz = s.zz * inv_count - cz * cz;
+  const double tr = xx + yy + zz;
+  const double c2 = xx * yy - xy * xy + xx * zz - xz * xz + yy * zz - yz * yz;
   return tr > options.min_spread * options.min_spread && c2 > options.min_eigenvalue_ratio * tr * tr;
 }
 
@@ -70,25 +105,20 @@ PlaneFitResult fitPlane(const Eigen::Vector3d* points, int count, PlaneFitMethod
     result.status = PlaneFitStatus::kNonFinite;
     return result;
   }
-  // One pass: M = sum q q^T and b = sum q with q = p - origin (the normal
-  // equations of the algebraic fit), from which the centered scatter is
-  // C = M / N - c c^T, c = b / N. The cancellation costs ~eps |q|^2 / l1
-  // relative (1e-10 for 100 m ranges and 1 cm spreads), ample for the shape
-  // test; the TLS normal is computed from a centered second pass.
-  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  for (int i = 0; i < count; ++i) {
-    const Eigen::Vector3d q = points[i] - origin;
-    M.noalias() += q * q.transpose();
-    b += q;
-  }
-  if (!M.allFinite() || !b.allFinite()) {
+  // One pass for the normal equations M m = -b of the algebraic fit and the
+  // shape test; the TLS normal is computed from a centered second pass.
+  const Moments s = momentsAbout(points, count, origin);
+  if (!s.allFinite()) {
     result.status = PlaneFitStatus::kNonFinite;
     return result;
   }
-  const Eigen::Vector3d c = b / count;
-  const Eigen::Matrix3d C = M / count - c * c.transpose();
-  if (!spreadsInTwoDirections(C, options)) {
+  // The algebraic fit (the association's, ~20,000 per keyframe) multiplies
+  // by reciprocals instead of dividing (one more rounding, ~1 ulp): a
+  // division costs ~4x a product, and a fit had 17 of them. The TLS path
+  // keeps its divisions: the sign of its eigenvector can flip with the last
+  // bit of the scatter.
+  const double inv_count = 1.0 / count;
+  if (!spreadsInTwoDirections(s, inv_count, options)) {
     result.status = PlaneFitStatus::kDegenerate;
     return result;
   }
@@ -97,7 +127,7 @@ PlaneFitResult fitPlane(const Eigen::Vector3d* points, int count, PlaneFitMethod
     // Centered scatter, then the iterative solver: the normal is accurate to
     // machine precision (the factor's paper Jacobian, 2/N eps_i n^T, is first
     // order in n).
-    const Eigen::Vector3d centroid = c + origin;
+    const Eigen::Vector3d centroid = Eigen::Vector3d(s.x, s.y, s.z) / count + origin;
     Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
     for (int i = 0; i < count; ++i) {
       const Eigen::Vector3d e = points[i] - centroid;
@@ -107,38 +137,44 @@ PlaneFitResult fitPlane(const Eigen::Vector3d* points, int count, PlaneFitMethod
     result.plane.n = eig.eigenvectors().col(0).normalized();
     result.plane.d = -result.plane.n.dot(centroid);
   } else {
-    // A m = -1: M m = -b, by the adjugate (3x3); condition number
-    // |M|_F |M^-1|_F rejects a plane through (or near) the origin.
-    const Eigen::Matrix3d adj = [&] {
-      Eigen::Matrix3d a;
-      a(0, 0) = M(1, 1) * M(2, 2) - M(1, 2) * M(2, 1);
-      a(0, 1) = M(0, 2) * M(2, 1) - M(0, 1) * M(2, 2);
-      a(0, 2) = M(0, 1) * M(1, 2) - M(0, 2) * M(1, 1);
-      a(1, 0) = M(1, 2) * M(2, 0) - M(1, 0) * M(2, 2);
-      a(1, 1) = M(0, 0) * M(2, 2) - M(0, 2) * M(2, 0);
-      a(1, 2) = M(0, 2) * M(1, 0) - M(0, 0) * M(1, 2);
-      a(2, 0) = M(1, 0) * M(2, 1) - M(1, 1) * M(2, 0);
-      a(2, 1) = M(0, 1) * M(2, 0) - M(0, 0) * M(2, 1);
-      a(2, 2) = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
-      return a;
-    }();
-    const double det = M.row(0).dot(adj.col(0));
-    if (!(std::abs(det) > 0.0) || !(M.norm() * adj.norm() < options.max_condition * std::abs(det))) {
+    // A m = -1: M m = -b, by the adjugate of the symmetric M (itself
+    // symmetric); condition number |M|_F |adj M|_F / |det M| = |M|_F |M^-1|_F
+    // rejects a plane through (or near) the origin.
+    const double axx = s.yy * s.zz - s.yz * s.yz;
+    const double axy = s.xz * s.yz - s.xy * s.zz;
+    const double axz = s.xy * s.yz - s.xz * s.yy;
+    const double ayy = s.xx * s.zz - s.xz * s.xz;
+    const double ayz = s.xz * s.xy - s.xx * s.yz;
+    const double azz = s.xx * s.yy - s.xy * s.xy;
+    const double det = s.xx * axx + s.xy * axy + s.xz * axz;
+    const double M_norm2 = s.xx * s.xx + s.yy * s.yy + s.zz * s.zz + 2.0 * (s.xy * s.xy + s.xz * s.xz + s.yz * s.yz);
+    const double adj_norm2 = axx * axx + ayy * ayy + azz * azz + 2.0 * (axy * axy + axz * axz + ayz * ayz);
+    if (!(std::abs(det) > 0.0) || !(std::sqrt(M_norm2 * adj_norm2) < options.max_condition * std::abs(det))) {
       result.status = PlaneFitStatus::kDegenerate;
       return result;
     }
-    Eigen::Vector3d m = -(adj * b) / det;
-    // One step of iterative refinement: the adjugate's cancellations cost
-    // ~kappa eps relative; the refined m is as accurate as a pivoted
-    // factorization (the factor's finite-difference tests need it).
-    m += adj * (-b - M * m) / det;
-    const double m_norm = m.norm();
+    const double inv_det = 1.0 / det;
+    double mx = -(axx * s.x + axy * s.y + axz * s.z) * inv_det;
+    double my = -(axy * s.x + ayy * s.y + ayz * s.z) * inv_det;
+    double mz = -(axz * s.x + ayz * s.y + azz * s.z) * inv_det;
+    // One step of iterative refinement on the residual r = -b - M m: the
+    // adjugate's cancellations cost ~kappa eps relative; the refined m is as
+    // accurate as a pivoted factorization (the factor's finite-difference
+    // tests need it).
+    const double rx = -s.x - (s.xx * mx + s.xy * my + s.xz * mz);
+    const double ry = -s.y - (s.xy * mx + s.yy * my + s.yz * mz);
+    const double rz = -s.z - (s.xz * mx + s.yz * my + s.zz * mz);
+    mx += (axx * rx + axy * ry + axz * rz) * inv_det;
+    my += (axy * rx + ayy * ry + ayz * rz) * inv_det;
+    mz += (axz * rx + ayz * ry + azz * rz) * inv_det;
+    const double m_norm = std::sqrt(mx * mx + my * my + mz * mz);
     if (!std::isfinite(m_norm) || m_norm <= 0.0) {
       result.status = PlaneFitStatus::kDegenerate;
       return result;
     }
-    result.plane.n = m / m_norm;
-    result.plane.d = 1.0 / m_norm - result.plane.n.dot(origin);
+    const double inv_m_norm = 1.0 / m_norm;
+    result.plane.n = Eigen::Vector3d(mx * inv_m_norm, my * inv_m_norm, mz * inv_m_norm);
+    result.plane.d = inv_m_norm - result.plane.n.dot(origin);
   }
   result.thickness = thicknessAndLargestDistance(points, count, result.plane, &result.max_abs_distance);
   result.status = std::isfinite(result.thickness) ? PlaneFitStatus::kOk : PlaneFitStatus::kNonFinite;
