@@ -119,10 +119,7 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
       a.keyframe = keyframes[k].id;
       a.keyframe_index = static_cast<int>(k);
       a.num_neighbors = K;
-      for (int j = 0; j < K; ++j) {
-        a.neighbor_indices[j] = static_cast<std::uint32_t>(neighbor[j]);
-        a.neighbor_distances[j] = std::sqrt(squared_distance[j]);
-      }
+      for (int j = 0; j < K; ++j) a.neighbor_indices[j] = static_cast<std::uint32_t>(neighbor[j]);
       a.plane_r = fit.plane;
       a.plane_thickness = fit.thickness;
       a.point_distance = distance;

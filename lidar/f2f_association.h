@@ -61,11 +61,10 @@ struct F2FAssociation {
   int num_neighbors = 0;
   // Neighbours, nearest first (the Table VI ranks: 0 = nearest, 1 = second,
   // ...): indices into the keyframe map's points() (in r_k; neighborPoint()
-  // below), and their distances to the projected query point. Indices, not
-  // coordinates: the record stays 160 bytes, and writing ~20,000 of them per
-  // keyframe is then a fraction of the association's time.
+  // below). Indices only, no coordinates or distances (no user read them):
+  // the record is 96 bytes, and writing ~20,000 of them per keyframe is then
+  // a small part of the association's time.
   std::array<std::uint32_t, kMaxF2FNeighbors> neighbor_indices{};
-  std::array<double, kMaxF2FNeighbors> neighbor_distances{};  // m
   Plane plane_r;                 // the neighbours' plane in r_k (algebraic fit)
   double plane_thickness = 0.0;  // Gamma of the neighbours about plane_r, eq. (6) (for eq. 14)
   double point_distance = 0.0;   // signed distance of the projected query point to plane_r, m

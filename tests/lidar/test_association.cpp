@@ -121,10 +121,7 @@ TEST_CASE("F2F association finds the true planes of a known scene", "[lidar][ass
     for (const auto& p : w.maps[a.keyframe].points()) brute.push_back((p - q_k).norm());
     std::nth_element(brute.begin(), brute.begin() + 5, brute.end());
     std::sort(brute.begin(), brute.begin() + 5);
-    for (int j = 0; j < 5; ++j) {
-      REQUIRE(a.neighbor_distances[j] == Approx(brute[j]).epsilon(1e-9));
-      REQUIRE((neighborPoint(a, keyframes, j) - q_k).norm() == Approx(a.neighbor_distances[j]).epsilon(1e-9));
-    }
+    for (int j = 0; j < 5; ++j) REQUIRE((neighborPoint(a, keyframes, j) - q_k).norm() == Approx(brute[j]).epsilon(1e-9));
     REQUIRE(std::abs(a.point_distance) < 0.45);
     REQUIRE(a.plane_thickness <= 0.1 * 0.1);
   }
@@ -268,7 +265,6 @@ TEST_CASE("F2F association equals a brute-force reference, queries beyond the ga
       for (int j = 0; j < 5; ++j) {
         neighbors[j] = pts[all[j].second];
         a.neighbor_indices[j] = static_cast<std::uint32_t>(all[j].second);
-        a.neighbor_distances[j] = std::sqrt(all[j].first);
       }
       const PlaneFitResult fit =
           fitPlane(neighbors.data(), 5, PlaneFitMethod::kAlgebraic, Eigen::Vector3d::Zero(), o.plane_fit);
@@ -322,12 +318,7 @@ TEST_CASE("F2F association equals a brute-force reference, queries beyond the ga
     REQUIRE(a.query == e.query);
     REQUIRE(a.keyframe == e.keyframe);
     REQUIRE(a.keyframe_index == e.keyframe_index);
-    for (int j = 0; j < 5; ++j) {
-      // The same map points, the same distances up to the rounding of the
-      // two formulas.
-      REQUIRE(a.neighbor_indices[j] == e.neighbor_indices[j]);
-      REQUIRE(a.neighbor_distances[j] == Approx(e.neighbor_distances[j]).epsilon(1e-12));
-    }
+    for (int j = 0; j < 5; ++j) REQUIRE(a.neighbor_indices[j] == e.neighbor_indices[j]);  // the same map points
     // Same neighbours in the same order into the same fit: the same plane.
     REQUIRE(a.plane_r.n == e.plane_r.n);
     REQUIRE(a.plane_r.d == e.plane_r.d);
@@ -406,7 +397,6 @@ HandWindow makeHandWindow(int K, std::uint32_t seed) {
       const double angle = 1.3 * j + 0.7 * k;  // spread in direction, per keyframe too
       nw[j] = q_w + 0.1 * (j + 1) * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
       nr[j] = h.T_w_r[k].inverse() * nw[j];
-      a.neighbor_distances[j] = 0.1 * (j + 1);
     }
     a.plane_thickness = (k + 1) * 1e-5;
     h.neighbors_w.push_back(nw);
