@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <unordered_map>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
@@ -65,7 +66,7 @@ std::vector<LidarConstraint> buildLidarConstraints(const std::vector<ConstraintK
       c.newest_block = static_cast<int>(m.points.size()) - 1;  // the query point is last
       c.blocks.push_back(extrinsic);
       c.blocks.push_back(time_delay);
-      c.factor = makePlanePointBaFactor(m, motions, options.ba);
+      c.factor = makePlanePointBaFactor(m, std::move(motions), options.ba);
       constraints.push_back(std::move(c));
     }
   } else if (use_p2p) {

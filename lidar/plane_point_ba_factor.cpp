@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <Eigen/LU>
 
@@ -199,13 +200,14 @@ bool PlanePointBaFactor::evaluate(const double* const* parameters, double* resid
 }
 
 std::unique_ptr<PlanePointBaFactor> makePlanePointBaFactor(const SamePlaneMeasurement& measurement,
-                                                           const std::vector<KeyframeMotion>& motions,
+                                                           std::vector<KeyframeMotion> motions,
                                                            const PlanePointBaOptions& options) {
   std::vector<Eigen::Vector3d> points;
   points.reserve(measurement.points.size());
   for (const SamePlanePoint& p : measurement.points) points.push_back(p.p_r);
   const int newest = static_cast<int>(points.size()) - 1;
-  return std::make_unique<PlanePointBaFactor>(std::move(points), motions, newest, measurement.sigma_gamma, options);
+  return std::make_unique<PlanePointBaFactor>(std::move(points), std::move(motions), newest, measurement.sigma_gamma,
+                                              options);
 }
 
 }  // namespace balins

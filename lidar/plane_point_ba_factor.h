@@ -91,9 +91,10 @@ class PlanePointBaFactor final : public Factor {
 // Builds the factor for a same-plane measurement. motions[i] belongs to
 // measurement.points[i].keyframe; the newest keyframe's point is the last.
 // The caller adds it with blocks [pose of points[0].keyframe, ...,
-// pose of points[N-1].keyframe, extrinsic, t_d].
+// pose of points[N-1].keyframe, extrinsic, t_d]. motions is moved into the
+// factor (pass an rvalue to spare a copy).
 std::unique_ptr<PlanePointBaFactor> makePlanePointBaFactor(const SamePlaneMeasurement& measurement,
-                                                           const std::vector<KeyframeMotion>& motions,
+                                                           std::vector<KeyframeMotion> motions,
                                                            const PlanePointBaOptions& options = {});
 
 }  // namespace balins

@@ -61,7 +61,9 @@ double covarianceFromSigmaEps(double sigma_eps) {
   return 2.0 * s2 * s2;  // eq. (7)
 }
 
-double sigmaEpsFromCovariance(double covariance) { return std::pow(0.5 * covariance, 0.25); }  // eq. (7)
+// eq. (7) inverted; two square roots cost a fraction of pow(x, 1/4), once
+// per query.
+double sigmaEpsFromCovariance(double covariance) { return std::sqrt(std::sqrt(0.5 * covariance)); }
 
 double adaptiveCovariance(const std::vector<SamePlanePoint>& points, int newest_id) {
   double sum = 0.0;
