@@ -40,9 +40,11 @@ PlanePointBaFactor::PlanePointBaFactor(std::vector<Eigen::Vector3d> points_r, st
                                        int newest, double sigma_gamma, const PlanePointBaOptions& options)
     : Factor(1,
              [&] {
-               std::vector<int> sizes(points_r.size(), 6);
-               sizes.push_back(6);  // extrinsic
-               sizes.push_back(1);  // t_d
+               std::vector<int> sizes;
+               sizes.reserve(points_r.size() + 2);  // one allocation, not two
+               sizes.assign(points_r.size(), 6);   // the keyframe poses
+               sizes.push_back(6);                 // extrinsic
+               sizes.push_back(1);                 // t_d
                return sizes;
              }()),
       points_r_(std::move(points_r)),
