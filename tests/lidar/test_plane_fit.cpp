@@ -1,11 +1,16 @@
 // Plane fits (eqs. 4-6): exact recovery, hand-computed thickness, the bias
-// of the algebraic fit, degenerate input rejected with a status.
+// of the algebraic fit, its least-squares solution against a pivoted QR,
+// degenerate input rejected with a status.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
+#include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
+#include <Eigen/SVD>
 
 #include "lidar/plane_fit.h"
 
@@ -79,4 +84,48 @@ TEST_CASE("degenerate neighbourhoods are rejected, never NaN", "[lidar][plane_fi
   CHECK(fitPlane(through_origin.data(), 4, PlaneFitMethod::kTotalLeastSquares).ok());
   // ... but with the origin off the plane it is fine.
   CHECK(fitPlane(through_origin.data(), 4, PlaneFitMethod::kAlgebraic, Eigen::Vector3d(0, 0, 3)).ok());
+}
+
+TEST_CASE("the algebraic fit solves A m = -1 in least squares as a pivoted QR does", "[lidar][plane_fit]") {
+  // Noisy planes (1-3 cm) 5-100 m from the origin o, 5-11 points; the
+  // reference m solves the N x 3 system (rows p_i - o) by column-pivoted
+  // Householder QR. The fit solves the normal equations (refined once), so
+  // |m - m_ref| / |m_ref| is bounded by c kappa(A)^2 eps, with c of the order
+  // of the number of unknowns squared (3^2): c = 10. A wrong adjugate entry
+  // or sign errs by O(1).
+  std::mt19937 rng(11);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double eps = std::numeric_limits<double>::epsilon();
+  int compared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int count = 5 + trial % 7;
+    const Eigen::Vector3d origin =
+        trial % 2 ? Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d center = origin + (5.0 + 95.0 * uniform(rng)) * Eigen::Vector3d::Random().normalized();
+    const Eigen::Vector3d u = Eigen::Vector3d::Random().normalized();
+    const Eigen::Vector3d v = u.cross(Eigen::Vector3d::Random()).normalized();
+    const Eigen::Vector3d normal = u.cross(v);
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i < count; ++i) {
+      pts.push_back(center + gauss(rng) * u + gauss(rng) * v + 0.02 * gauss(rng) * normal);
+    }
+    const PlaneFitResult fit = fitPlane(pts.data(), count, PlaneFitMethod::kAlgebraic, origin);
+    Eigen::MatrixXd A(count, 3);
+    for (int i = 0; i < count; ++i) A.row(i) = (pts[i] - origin).transpose();
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+    const double kappa_A = svd.singularValues()(0) / svd.singularValues()(2);
+    if (kappa_A * kappa_A > 1e12) {  // the fit's own condition limit (max_condition)
+      CHECK(fit.status == PlaneFitStatus::kDegenerate);
+      continue;
+    }
+    REQUIRE(fit.ok());
+    const Eigen::Vector3d m_ref = A.colPivHouseholderQr().solve(-Eigen::VectorXd::Ones(count));
+    // n = m / |m|, d = 1 / |m| - n^T o, so |m| = 1 / (d + n^T o).
+    const Eigen::Vector3d m = fit.plane.n / (fit.plane.d + fit.plane.n.dot(origin));
+    INFO("trial " << trial << ", kappa(A) " << kappa_A);
+    CHECK((m - m_ref).norm() <= 10.0 * kappa_A * kappa_A * eps * m_ref.norm());
+    ++compared;
+  }
+  CHECK(compared > 250);
 }
