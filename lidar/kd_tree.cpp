@@ -171,7 +171,10 @@ KdTree3d::KdTree3d(const std::vector<Eigen::Vector3d>& points, int leaf_size) {
 // already beyond the k-th distance, tight leaf boxes checked before a
 // leaf's scan, a bit mask of the points below the k-th distance, prefetching
 // deferred nodes, 16-byte nodes with float bounds, float points, two
-// searches interleaved, leaf sizes 12-40.
+// searches interleaved, leaf sizes 4-40, the queries in Morton order, a
+// branch-free descent (the side picked by index or mask: 10-15 % slower, as
+// each level then waits for the previous one instead of being predicted),
+// and a distance check before the merge outside the first leaf.
 double KdTree3d::boxOffsets(const Eigen::Vector3d& q, double* offset) const {
   double sum = 0.0;
   for (int a = 0; a < 3; ++a) {
