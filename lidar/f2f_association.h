@@ -61,9 +61,10 @@ struct F2FAssociation {
   int num_neighbors = 0;
   // Neighbours, nearest first (the Table VI ranks: 0 = nearest, 1 = second,
   // ...): indices into the keyframe map's points() (in r_k; neighborPoint()
-  // below). Indices only, no coordinates or distances (no user read them):
-  // the record is 96 bytes, and writing ~20,000 of them per keyframe is then
-  // a small part of the association's time.
+  // below); a neighbour's distance is (neighborPoint(a, keyframes, rank) -
+  // q).norm(). Indices only, no coordinates or distances: the record is 96
+  // bytes, and writing ~20,000 of them per keyframe is then a small part of
+  // the association's time.
   std::array<std::uint32_t, kMaxF2FNeighbors> neighbor_indices{};
   Plane plane_r;                 // the neighbours' plane in r_k (algebraic fit)
   double plane_thickness = 0.0;  // Gamma of the neighbours about plane_r, eq. (6) (for eq. 14)

@@ -78,7 +78,7 @@ Moments momentsAbout(const Eigen::Vector3d* points, int count, const Eigen::Vect
 // so c2 / tr^2 lies in [l1 / (9 l2), 3 l1 / l2]: a scale-free measure of the
 // second spread, within a factor 9 of l1 / l2. Collinear points give c2 ~ 0,
 // repeated points tr ~ 0. Computing C from the uncentered sums costs
-// ~eps |q|^2 / l1 relative (1e-10 for 100 m ranges and 1 cm spreads), ample
+// ~eps |q|^2 / l1 relative (2e-8 for 100 m ranges and 1 cm spreads), ample
 // for this test.
 bool spreadsInTwoDirections(const Moments& s, double inv_count, const PlaneFitOptions& options) {
   const double cx = s.x * inv_count, cy = s.y * inv_count, cz = s.z * inv_count;
@@ -112,11 +112,11 @@ PlaneFitResult fitPlane(const Eigen::Vector3d* points, int count, PlaneFitMethod
     result.status = PlaneFitStatus::kNonFinite;
     return result;
   }
-  // The algebraic fit (the association's, ~20,000 per keyframe) multiplies
-  // by reciprocals instead of dividing (one more rounding, ~1 ulp): a
-  // division costs ~4x a product, and a fit had 17 of them. The TLS path
-  // keeps its divisions: the sign of its eigenvector can flip with the last
-  // bit of the scatter.
+  // The algebraic fit (the association's, ~20,000 per keyframe) and the
+  // shape test multiply by reciprocals instead of dividing (one more
+  // rounding, ~1 ulp): a division costs several products. The TLS path
+  // keeps its divisions, so its values do not depend on this choice (the
+  // sign of its eigenvector can flip with the last bit of the scatter).
   const double inv_count = 1.0 / count;
   if (!spreadsInTwoDirections(s, inv_count, options)) {
     result.status = PlaneFitStatus::kDegenerate;
@@ -149,7 +149,7 @@ PlaneFitResult fitPlane(const Eigen::Vector3d* points, int count, PlaneFitMethod
     const double det = s.xx * axx + s.xy * axy + s.xz * axz;
     const double M_norm2 = s.xx * s.xx + s.yy * s.yy + s.zz * s.zz + 2.0 * (s.xy * s.xy + s.xz * s.xz + s.yz * s.yz);
     const double adj_norm2 = axx * axx + ayy * ayy + azz * azz + 2.0 * (axy * axy + axz * axz + ayz * ayz);
-    if (!(std::abs(det) > 0.0) || !(std::sqrt(M_norm2 * adj_norm2) < options.max_condition * std::abs(det))) {
+    if (!(std::abs(det) > 0.0) || !(std::sqrt(M_norm2) * std::sqrt(adj_norm2) < options.max_condition * std::abs(det))) {
       result.status = PlaneFitStatus::kDegenerate;
       return result;
     }

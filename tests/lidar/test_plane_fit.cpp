@@ -1,5 +1,5 @@
 // Plane fits (eqs. 4-6): exact recovery, hand-computed thickness, the bias
-// of the algebraic fit, its least-squares solution against a pivoted QR,
+// of the algebraic fit, its least-squares solution against a long-double one,
 // degenerate input rejected with a status.
 #include <catch2/catch.hpp>
 
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
-#include <Eigen/QR>
+#include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include "lidar/plane_fit.h"
@@ -86,45 +86,59 @@ TEST_CASE("degenerate neighbourhoods are rejected, never NaN", "[lidar][plane_fi
   CHECK(fitPlane(through_origin.data(), 4, PlaneFitMethod::kAlgebraic, Eigen::Vector3d(0, 0, 3)).ok());
 }
 
-TEST_CASE("the algebraic fit solves A m = -1 in least squares as a pivoted QR does", "[lidar][plane_fit]") {
-  // Noisy planes (1-3 cm) 5-100 m from the origin o, 5-11 points; the
-  // reference m solves the N x 3 system (rows p_i - o) by column-pivoted
-  // Householder QR. The fit solves the normal equations (refined once), so
-  // |m - m_ref| / |m_ref| is bounded by c kappa(A)^2 eps, with c of the order
-  // of the number of unknowns squared (3^2): c = 10. A wrong adjugate entry
-  // or sign errs by O(1).
+TEST_CASE("the algebraic fit solves A m = -1 in least squares to its rounding bound", "[lidar][plane_fit]") {
+  // Noisy planes (sigma 2 cm) 5-100 m from the origin o, 5-11 points. The
+  // reference m solves the normal equations M m = -b (M = A^T A, rows of A:
+  // p_i - o) in long double, 2^11 times finer than double. The fit's error,
+  // with u = eps / 2: forming M and b costs <= N u relative each, the refined
+  // adjugate solve a few u; to first order |m - m_ref| / |m_ref| <=
+  // kappa(M) (2 N + 3) u. The check allows (2 N + 3) kappa(M) eps, twice
+  // that. A wrong adjugate entry or sign errs by O(1); without the
+  // refinement step the error exceeds it.
+  using Vector3l = Eigen::Matrix<long double, 3, 1>;
+  using Matrix3l = Eigen::Matrix<long double, 3, 3>;
   std::mt19937 rng(11);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  auto randomUnit = [&] { return Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized(); };
   const double eps = std::numeric_limits<double>::epsilon();
   int compared = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const int count = 5 + trial % 7;
     const Eigen::Vector3d origin =
         trial % 2 ? Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)) : Eigen::Vector3d::Zero();
-    const Eigen::Vector3d center = origin + (5.0 + 95.0 * uniform(rng)) * Eigen::Vector3d::Random().normalized();
-    const Eigen::Vector3d u = Eigen::Vector3d::Random().normalized();
-    const Eigen::Vector3d v = u.cross(Eigen::Vector3d::Random()).normalized();
+    const Eigen::Vector3d center = origin + (5.0 + 95.0 * uniform(rng)) * randomUnit();
+    const Eigen::Vector3d u = randomUnit();
+    const Eigen::Vector3d v = u.cross(randomUnit()).normalized();
     const Eigen::Vector3d normal = u.cross(v);
     std::vector<Eigen::Vector3d> pts;
     for (int i = 0; i < count; ++i) {
       pts.push_back(center + gauss(rng) * u + gauss(rng) * v + 0.02 * gauss(rng) * normal);
     }
     const PlaneFitResult fit = fitPlane(pts.data(), count, PlaneFitMethod::kAlgebraic, origin);
-    Eigen::MatrixXd A(count, 3);
-    for (int i = 0; i < count; ++i) A.row(i) = (pts[i] - origin).transpose();
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
-    const double kappa_A = svd.singularValues()(0) / svd.singularValues()(2);
-    if (kappa_A * kappa_A > 1e12) {  // the fit's own condition limit (max_condition)
+    Matrix3l M = Matrix3l::Zero();
+    Vector3l b = Vector3l::Zero();
+    for (const Eigen::Vector3d& p : pts) {
+      const Vector3l q = (p - origin).cast<long double>();
+      M += q * q.transpose();
+      b += q;
+    }
+    const Eigen::JacobiSVD<Matrix3l> svd(M);
+    const auto kappa_M = static_cast<double>(svd.singularValues()(0) / svd.singularValues()(2));
+    INFO("trial " << trial << ", " << count << " points, kappa(M) " << kappa_M);
+    // The fit refuses a Frobenius condition above 1e12, which lies in
+    // [kappa(M), 3 kappa(M)]; the drawn planes stay far below (~5e7).
+    if (kappa_M > 1e12) {
       CHECK(fit.status == PlaneFitStatus::kDegenerate);
       continue;
     }
+    if (3.0 * kappa_M > 1e12) continue;
     REQUIRE(fit.ok());
-    const Eigen::Vector3d m_ref = A.colPivHouseholderQr().solve(-Eigen::VectorXd::Ones(count));
+    const Vector3l m_ref = M.fullPivLu().solve(-b);
     // n = m / |m|, d = 1 / |m| - n^T o, so |m| = 1 / (d + n^T o).
     const Eigen::Vector3d m = fit.plane.n / (fit.plane.d + fit.plane.n.dot(origin));
-    INFO("trial " << trial << ", kappa(A) " << kappa_A);
-    CHECK((m - m_ref).norm() <= 10.0 * kappa_A * kappa_A * eps * m_ref.norm());
+    const auto error = static_cast<double>((m.cast<long double>() - m_ref).norm() / m_ref.norm());
+    CHECK(error <= (2 * count + 3) * kappa_M * eps);
     ++compared;
   }
   CHECK(compared > 250);
