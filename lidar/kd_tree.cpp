@@ -174,7 +174,9 @@ KdTree3d::KdTree3d(const std::vector<Eigen::Vector3d>& points, int leaf_size) {
 // searches interleaved, leaf sizes 4-40, the queries in Morton order, a
 // branch-free descent (the side picked by index or mask: 10-15 % slower, as
 // each level then waits for the previous one instead of being predicted),
-// and a distance check before the merge outside the first leaf.
+// a distance check before the merge outside the first leaf, and the
+// distances and keys of two points at a time with SSE2 intrinsics (11 %
+// slower).
 double KdTree3d::boxOffsets(const Eigen::Vector3d& q, double* offset) const {
   double sum = 0.0;
   for (int a = 0; a < 3; ++a) {
@@ -209,9 +211,17 @@ void KdTree3d::walk(const Eigen::Vector3d& q, int k_runtime, std::uint64_t* keys
   const Eigen::Vector3d* points = points_.data();
   const double qx = q.x(), qy = q.y(), qz = q.z();
   while (size > 0) {
-    const Deferred item = stack[--size];
-    if (item.mindist > kKeyRoundUp * keyDistance(keys[k - 1])) continue;
-    std::uint32_t n = item.node;
+    // The popped entry is read field by field, and each field of a pushed
+    // one is written once: the entries popped first were pushed just
+    // before, and a copy of the whole struct compiled to 16-byte loads
+    // spanning several smaller stores still in flight, which the CPU cannot
+    // forward from (a stall per pop: the search took ~1.06x as long, A/B in
+    // one process).
+    --size;
+    const double mindist = stack[size].mindist;
+    if (mindist > kKeyRoundUp * keyDistance(keys[k - 1])) continue;
+    std::uint32_t n = stack[size].node;
+    const double offset[3] = {stack[size].offset[0], stack[size].offset[1], stack[size].offset[2]};
     while (nodes[n].dim >= 0) {
       const Node& node = nodes[n];
       const int dim = node.dim;
@@ -221,11 +231,10 @@ void KdTree3d::walk(const Eigen::Vector3d& q, int k_runtime, std::uint64_t* keys
                                            : (v - node.split.low) * (v - node.split.low);
       Deferred& other = stack[size++];
       other.node = first_child_first ? node.second_child : n + 1;
-      other.mindist = item.mindist + cut - item.offset[dim];
-      other.offset[0] = item.offset[0];
-      other.offset[1] = item.offset[1];
-      other.offset[2] = item.offset[2];
-      other.offset[dim] = cut;
+      other.mindist = mindist + cut - offset[dim];
+      other.offset[0] = dim == 0 ? cut : offset[0];
+      other.offset[1] = dim == 1 ? cut : offset[1];
+      other.offset[2] = dim == 2 ? cut : offset[2];
       n = first_child_first ? n + 1 : node.second_child;
     }
     const Node& leaf = nodes[n];
