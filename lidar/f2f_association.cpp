@@ -76,8 +76,7 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
   // keyframe order: the result does not depend on the thread count.
   auto associateKeyframe = [&](std::size_t k, F2FStats& st, std::vector<F2FAssociation>& accepted) {
     F2FAssociation a;
-    int neighbor[kMaxF2FNeighbors];
-    double squared_distance[kMaxF2FNeighbors];
+    double squared_distance[kMaxF2FNeighbors];  // (not kept: the record holds indices only)
     Eigen::Vector3d neighbors[kMaxF2FNeighbors];
     const KeyframeMap& map = *keyframes[k].map;
     const std::vector<Eigen::Vector3d>& map_points = map.points();
@@ -86,12 +85,13 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
       ++st.attempts;
       const Eigen::Vector3d q_k = T_rk_rn[k] * query_points_r[qi];
       // 1. k neighbours, the k-th closer than the gate.
-      const int found = map.nearest(q_k, K, options.max_neighbor_distance, neighbor, squared_distance);
+      const int found =
+          map.nearest(q_k, K, options.max_neighbor_distance, a.neighbor_indices.data(), squared_distance);
       if (found < K) {
         ++st.too_few_neighbors;
         continue;
       }
-      for (int j = 0; j < K; ++j) neighbors[j] = map_points[neighbor[j]];
+      for (int j = 0; j < K; ++j) neighbors[j] = map_points[a.neighbor_indices[j]];
       // 2. plane fit (FF-LINS: A m = -1 in the keyframe's LiDAR frame; the
       // sensor centre, the origin, does not lie on a plane it sees).
       const PlaneFitResult fit =
@@ -119,7 +119,6 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
       a.keyframe = keyframes[k].id;
       a.keyframe_index = static_cast<int>(k);
       a.num_neighbors = K;
-      for (int j = 0; j < K; ++j) a.neighbor_indices[j] = static_cast<std::uint32_t>(neighbor[j]);
       a.plane_r = fit.plane;
       a.plane_thickness = fit.thickness;
       a.point_distance = distance;
@@ -148,7 +147,9 @@ F2FResult associateFrameToFrame(const std::vector<Eigen::Vector3d>& query_points
     std::size_t total = 0;
     for (const auto& list : per_keyframe) total += list.size();
     result.associations.reserve(total);
-    for (const auto& list : per_keyframe) result.associations.insert(result.associations.end(), list.begin(), list.end());
+    for (const auto& list : per_keyframe) {
+      result.associations.insert(result.associations.end(), list.begin(), list.end());
+    }
   }
   for (const F2FStats& st : keyframe_stats) {
     s.attempts += st.attempts;

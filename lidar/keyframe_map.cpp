@@ -60,18 +60,11 @@ void KeyframeMap::build() {
   built_ = true;
 }
 
-int KeyframeMap::nearest(const Eigen::Vector3d& q, int k, double max_distance, int* indices,
+int KeyframeMap::nearest(const Eigen::Vector3d& q, int k, double max_distance, std::uint32_t* indices,
                          double* squared_distances) const {
   if (!built_) throw std::logic_error("KeyframeMap::nearest called before build()");
   if (k <= 0) return 0;
-  if (k > KdTree3d::kMaxK) {
-    throw std::invalid_argument("KeyframeMap::nearest: k must be <= " + std::to_string(KdTree3d::kMaxK) + ", got " +
-                                std::to_string(k));
-  }
-  std::uint32_t found[KdTree3d::kMaxK];
-  const int n = tree_.nearest(q, k, max_distance * max_distance, found, squared_distances);
-  for (int i = 0; i < n; ++i) indices[i] = static_cast<int>(found[i]);
-  return n;
+  return tree_.nearest(q, k, max_distance * max_distance, indices, squared_distances);  // checks k <= kMaxK
 }
 
 std::vector<Eigen::Vector3d> selectQueryPoints(const LidarFrame& frame, const QueryPointOptions& options) {

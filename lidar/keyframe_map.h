@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,11 +51,12 @@ class KeyframeMap {
   std::size_t pendingPointCount() const { return pending_.size(); }
 
   // The k nearest map points of q (keyframe LiDAR frame) closer than
-  // max_distance, nearest first. Returns how many were found (<= k <= 64);
+  // max_distance, nearest first. Returns how many were found (0 for k <= 0);
   // writes indices into points() and squared distances. Throws
-  // std::logic_error before build(). Exact (up to near-ties: see
-  // KdTree3d::nearest).
-  int nearest(const Eigen::Vector3d& q, int k, double max_distance, int* indices, double* squared_distances) const;
+  // std::logic_error before build(), and std::invalid_argument for k above
+  // KdTree3d::kMaxK. Exact (up to near-ties: see KdTree3d::nearest).
+  int nearest(const Eigen::Vector3d& q, int k, double max_distance, std::uint32_t* indices,
+              double* squared_distances) const;
 
  private:
   KeyframeMapOptions options_;

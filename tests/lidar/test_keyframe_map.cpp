@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <random>
 
 #include "lidar/keyframe_map.h"
@@ -72,7 +73,7 @@ TEST_CASE("keyframe map: frames moved into the keyframe frame, voxel-filtered, b
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::Vector3d q = T_rk_rf * Eigen::Vector3d(u(rng), u(rng), u(rng));
     const double gate = trial % 2 ? 0.6 : 2.0;
-    int idx[5];
+    std::uint32_t idx[5];
     double d2[5];
     const int found = moved_map.nearest(q, 5, gate, idx, d2);
     std::vector<double> brute;
@@ -86,6 +87,12 @@ TEST_CASE("keyframe map: frames moved into the keyframe frame, voxel-filtered, b
       CHECK((moved_map.points()[idx[j]] - q).squaredNorm() == Approx(d2[j]).epsilon(1e-12));
     }
   }
+  // k beyond the tree's limit is refused, not truncated.
+  std::uint32_t idx_large[KdTree3d::kMaxK + 1];
+  double d2_large[KdTree3d::kMaxK + 1];
+  CHECK_THROWS_AS(moved_map.nearest(Eigen::Vector3d::Zero(), KdTree3d::kMaxK + 1, 2.0, idx_large, d2_large),
+                  std::invalid_argument);
+  CHECK(moved_map.nearest(Eigen::Vector3d::Zero(), 0, 2.0, idx_large, d2_large) == 0);
 }
 
 TEST_CASE("query points: every 10th point, then the voxel filter", "[lidar][map]") {

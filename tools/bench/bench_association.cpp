@@ -189,7 +189,7 @@ int main(int argc, char** argv) {
   std::size_t found_total = 0;
   const double knn_ms = medianMs(repetitions, [&] {
     found_total = 0;
-    int idx[5];
+    std::uint32_t idx[5];
     double d2[5];
     for (int k = 0; k < num_maps; ++k) {
       const Eigen::Isometry3d T = T_w_r[k].inverse() * T_w_r.back();
