@@ -41,8 +41,9 @@ class KdTree3d {
   // closer than sqrt(max_squared_distance): their indices into points() and
   // squared distances, nearest first. Returns how many (0 for a non-finite
   // q, or one beyond kMaxCoordinate whose gate reaches no point; a query
-  // beyond it whose gate does throws std::invalid_argument). Exact, except that two points whose squared distances round to the
-  // same float (relative difference < 6e-8) may be taken in either order.
+  // beyond it whose gate does throws std::invalid_argument). Exact, except
+  // that two points whose squared distances round to the same float
+  // (relative difference < 6e-8) may be taken in either order.
   // Thread-safe: const, no shared scratch.
   int nearest(const Eigen::Vector3d& q, int k, double max_squared_distance, std::uint32_t* indices,
               double* squared_distances) const;

@@ -149,7 +149,8 @@ PlaneFitResult fitPlane(const Eigen::Vector3d* points, int count, PlaneFitMethod
     const double det = s.xx * axx + s.xy * axy + s.xz * axz;
     const double M_norm2 = s.xx * s.xx + s.yy * s.yy + s.zz * s.zz + 2.0 * (s.xy * s.xy + s.xz * s.xz + s.yz * s.yz);
     const double adj_norm2 = axx * axx + ayy * ayy + azz * azz + 2.0 * (axy * axy + axz * axz + ayz * ayz);
-    if (!(std::abs(det) > 0.0) || !(std::sqrt(M_norm2) * std::sqrt(adj_norm2) < options.max_condition * std::abs(det))) {
+    const double condition_bound = options.max_condition * std::abs(det);
+    if (!(std::abs(det) > 0.0) || !(std::sqrt(M_norm2) * std::sqrt(adj_norm2) < condition_bound)) {
       result.status = PlaneFitStatus::kDegenerate;
       return result;
     }

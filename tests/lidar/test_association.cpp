@@ -121,7 +121,9 @@ TEST_CASE("F2F association finds the true planes of a known scene", "[lidar][ass
     for (const auto& p : w.maps[a.keyframe].points()) brute.push_back((p - q_k).norm());
     std::nth_element(brute.begin(), brute.begin() + 5, brute.end());
     std::sort(brute.begin(), brute.begin() + 5);
-    for (int j = 0; j < 5; ++j) REQUIRE((neighborPoint(a, keyframes, j) - q_k).norm() == Approx(brute[j]).epsilon(1e-9));
+    for (int j = 0; j < 5; ++j) {
+      REQUIRE((neighborPoint(a, keyframes, j) - q_k).norm() == Approx(brute[j]).epsilon(1e-9));
+    }
     REQUIRE(std::abs(a.point_distance) < 0.45);
     REQUIRE(a.plane_thickness <= 0.1 * 0.1);
   }
