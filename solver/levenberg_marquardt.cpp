@@ -26,6 +26,11 @@ std::vector<char> structureFlags(const Problem& problem) {
   return flags;
 }
 
+// The cost change below which a trial step ends the solve.
+double functionTolerance(const SolverOptions& o, double cost) {
+  return std::max(o.function_tolerance * cost, o.function_tolerance_absolute);
+}
+
 double ambientNorm(const std::vector<ParameterBlock*>& blocks) {
   double s = 0.0;
   for (const ParameterBlock* b : blocks) s += b->vector().squaredNorm();
@@ -191,7 +196,7 @@ SolverSummary Solver::solve(Problem& problem) {
       summary.iteration_log.push_back(it);
       ++summary.iterations;
       if (options_.verbose) std::cout << "iter " << it.iteration << " cost " << cost << " lambda " << lambda << "\n";
-      if (std::abs(old_cost - cost) <= options_.function_tolerance * old_cost) {
+      if (std::abs(old_cost - cost) <= functionTolerance(options_, old_cost)) {
         reason = TerminationReason::kFunctionTolerance;
         break;
       }
@@ -217,7 +222,7 @@ SolverSummary Solver::solve(Problem& problem) {
       // function tolerance also ends the solve (as Ceres tests every
       // candidate): at the minimum the trial costs differ from F by
       // round-off only, and more damping cannot make them lower.
-      if (step_ok && std::isfinite(new_cost) && std::abs(actual_change) <= options_.function_tolerance * cost) {
+      if (step_ok && std::isfinite(new_cost) && std::abs(actual_change) <= functionTolerance(options_, cost)) {
         reason = TerminationReason::kFunctionTolerance;
         break;
       }

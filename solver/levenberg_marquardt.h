@@ -21,7 +21,8 @@
 //   5. rho > 0: accept, lambda *= max(1/3, 1 - (2 rho - 1)^3), nu = 2 (Nielsen);
 //      otherwise (or a non-finite / failed step) reject: restore the values,
 //      lambda *= nu, nu *= 2.
-// Stops on: |dF| <= function_tolerance * F for a trial step, accepted or not
+// Stops on: |dF| <= max(function_tolerance * F, function_tolerance_absolute)
+// for a trial step, accepted or not
 // (Ceres tests every candidate the same way), max |g| <= gradient_tolerance,
 // |dx| <= parameter_tolerance * (|x| + parameter_tolerance), max_iterations,
 // lambda > max_lambda, or a failed first evaluation.
@@ -47,6 +48,11 @@ enum class LinearSolverType {
 struct SolverOptions {
   int max_iterations = 50;               // LM iterations (accepted + rejected)
   double function_tolerance = 1e-10;     // stop when |F_old - F_trial| <= tol * F_old (any trial step)
+  // ... or <= this absolute amount (cost units; 0: off). With whitened
+  // residuals the cost is 1/2 chi^2, so this is a statistical scale: a step
+  // that lowers it by c moves the estimate by about sqrt(2 c) of its
+  // standard deviation (Mahalanobis length of a Gauss-Newton step).
+  double function_tolerance_absolute = 0.0;
   double gradient_tolerance = 1e-12;     // stop when max_i |g_i| <= tol (g = J^T r in tangent space)
   double parameter_tolerance = 1e-10;    // stop when |dx| <= tol * (|x| + tol)
   double initial_lambda = 1e-4;          // initial damping factor
@@ -91,6 +97,10 @@ enum class TerminationReason {
   kNoParameters,        // nothing to optimize (every block fixed, or no factors)
 };
 const char* toString(TerminationReason reason);
+// One word for tables and CSV files: "function_tolerance", "max_iterations", ...
+const char* terminationToken(TerminationReason reason);
+// Ended on a tolerance (function, gradient or parameter): converged.
+bool isConverged(TerminationReason reason);
 
 struct IterationSummary {
   int iteration = 0;

@@ -127,6 +127,31 @@ std::vector<ParameterBlock*> landmarksToEliminateFirst(const std::vector<Paramet
   return ordered;
 }
 
+// The model of the `ids` among `factors` over `kept`, the landmarks they
+// touch minimized out with them alone.
+QuadraticModel remeasuredModel(const std::vector<const FactorEntry*>& factors, const std::vector<FactorId>& ids,
+                               const std::vector<ParameterBlock*>& kept, const std::vector<ParameterBlock*>& landmarks,
+                               double threshold) {
+  const std::unordered_set<FactorId> wanted(ids.begin(), ids.end());
+  const std::unordered_set<const ParameterBlock*> kept_set(kept.begin(), kept.end());
+  const std::unordered_set<const ParameterBlock*> landmark_set(landmarks.begin(), landmarks.end());
+  std::vector<const FactorEntry*> chosen;
+  for (const FactorEntry* f : factors) {
+    if (!wanted.count(f->id)) continue;
+    for (const ParameterBlock* b : f->blocks) {
+      if (!b->isFixed() && !kept_set.count(b) && !landmark_set.count(b)) {
+        throw std::invalid_argument("marginalize: remeasured factor " + std::to_string(f->id) + " touches block '" +
+                                    b->name() + "', neither kept nor a dropped landmark");
+      }
+    }
+    chosen.push_back(f);
+  }
+  if (chosen.size() != wanted.size()) {
+    throw std::invalid_argument("marginalize: a remeasured factor does not touch the dropped blocks");
+  }
+  return modelWithoutLandmarks(chosen, kept, landmarks, threshold);
+}
+
 }  // namespace
 
 SquareRootForm squareRootForm(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, double rank_threshold) {
@@ -241,9 +266,19 @@ MarginalizationResult marginalize(Problem& problem, const std::vector<ParameterB
     const Eigen::MatrixXd Hdd_inv = pseudoInverse(model.H.bottomRightCorner(nd, nd), options.rank_threshold);
     const Eigen::MatrixXd Hkd = model.H.topRightCorner(nk, nd);
     Eigen::MatrixXd Hs = model.H.topLeftCorner(nk, nk) - Hkd * Hdd_inv * Hkd.transpose();
+    Eigen::VectorXd gs = model.g.head(nk) - Hkd * (Hdd_inv * model.g.tail(nd));
+    double marginal_at_x0 = model.c - 0.5 * model.g.tail(nd).dot(Hdd_inv * model.g.tail(nd));
+    if (!options.remeasured.empty()) {
+      // The remeasured factors' own model over the kept blocks; the
+      // difference is positive semi-definite (a marginal's information
+      // only grows with more factors), up to rounding, which the
+      // square-root form's eigenvalue threshold drops.
+      const QuadraticModel again = remeasuredModel(factors, options.remeasured, kept, landmarks, options.rank_threshold);
+      Hs -= again.H;
+      gs -= again.g;
+      marginal_at_x0 -= again.c;
+    }
     Hs = 0.5 * (Hs + Hs.transpose());
-    const Eigen::VectorXd gs = model.g.head(nk) - Hkd * (Hdd_inv * model.g.tail(nd));
-    const double marginal_at_x0 = model.c - 0.5 * model.g.tail(nd).dot(Hdd_inv * model.g.tail(nd));
 
     SquareRootForm root = squareRootForm(Hs, gs, options.rank_threshold);
     result.rank = static_cast<int>(root.r0.size());

@@ -95,6 +95,15 @@ struct MarginalizationOptions {
   // the kept blocks are differentiated at x0 from now on (first-estimate
   // Jacobians) is the caller's policy.
   bool apply_to_problem = true;
+  // Factors, among those touching the dropped blocks, whose information the
+  // caller will measure again after the marginalization: a sliding window
+  // that re-associates its keyframes each solve re-creates the same-plane
+  // constraints among the keyframes it keeps. Their information (each
+  // dropped landmark they touch minimized out with them alone) is
+  // subtracted from the prior, so that it is not counted twice; what stays
+  // is what the dropped blocks' own factors add to it. Each must touch kept
+  // blocks and dropped landmarks only.
+  std::vector<FactorId> remeasured;
 };
 
 struct MarginalizationResult {

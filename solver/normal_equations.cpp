@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 namespace balins {
 
@@ -715,6 +716,36 @@ Eigen::MatrixXd NormalEquations::denseHessian() const {
     }
   }
   return H;
+}
+
+Eigen::MatrixXd NormalEquations::reducedInformation(double rank_threshold, Eigen::VectorXd* reduced_rhs) const {
+  const Plan& plan = *plan_;
+  Eigen::MatrixXd S = h_rr_.toDense();
+  if (reduced_rhs) *reduced_rhs = b_.head(reduced_size_);
+  for (const Plan::Elim& el : plan.elims) {
+    const int ne = el.size;
+    const Eigen::Map<const Eigen::MatrixXd> H_ee(h_ee_.data() + el.ee_offset, ne, ne);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (H_ee + H_ee.transpose()));
+    const Eigen::VectorXd& ev = es.eigenvalues();
+    const double limit = rank_threshold * std::max(ev.maxCoeff(), 0.0);
+    Eigen::VectorXd inv(ne);
+    for (int i = 0; i < ne; ++i) inv[i] = (ev[i] > limit && ev[i] > 0.0) ? 1.0 / ev[i] : 0.0;
+    const Eigen::MatrixXd H_ee_pinv = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+    const Eigen::VectorXd w_b = H_ee_pinv * b_.segment(el.offset, ne);
+    for (int k1 = el.er_begin; k1 < el.er_end; ++k1) {
+      const int r1 = plan.er[k1].r;
+      const Eigen::Map<const Eigen::MatrixXd> H_e1(h_er_.data() + plan.er[k1].offset, ne, h_rr_.blockSize(r1));
+      if (reduced_rhs) reduced_rhs->segment(h_rr_.blockOffset(r1), h_rr_.blockSize(r1)).noalias() -= H_e1.transpose() * w_b;
+      const Eigen::MatrixXd W = H_ee_pinv * H_e1;
+      for (int k2 = el.er_begin; k2 < el.er_end; ++k2) {
+        const int r2 = plan.er[k2].r;
+        const Eigen::Map<const Eigen::MatrixXd> H_e2(h_er_.data() + plan.er[k2].offset, ne, h_rr_.blockSize(r2));
+        S.block(h_rr_.blockOffset(r2), h_rr_.blockOffset(r1), h_rr_.blockSize(r2), h_rr_.blockSize(r1)).noalias() -=
+            H_e2.transpose() * W;
+      }
+    }
+  }
+  return 0.5 * (S + S.transpose());
 }
 
 void NormalEquations::applyStep(const Eigen::VectorXd& dx) const {

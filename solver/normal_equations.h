@@ -101,6 +101,18 @@ class NormalEquations {
   double quadraticForm(const Eigen::VectorXd& dx) const;
   // Full H as a dense matrix (tests, marginalization), same order as dx.
   Eigen::MatrixXd denseHessian() const;
+  // The information of the reduced blocks with the eliminated ones
+  // marginalized out, undamped, as a dense matrix in the reduced order:
+  //   S = H_rr - sum_e H_re,e H_ee,e^+ H_er,e,
+  // H_ee^+ the pseudo-inverse through the eigen-decomposition with the
+  // relative threshold rank_threshold (an eliminated block without
+  // information in some direction, such as a plane fitted to nearly
+  // collinear points, then contributes nothing along it).
+  // reduced_rhs (optional): the matching right-hand side
+  //   b_r - sum_e H_re,e H_ee,e^+ b_e,
+  // so that S dx_r = reduced_rhs is the Gauss-Newton step of the reduced
+  // blocks with the eliminated ones optimized.
+  Eigen::MatrixXd reducedInformation(double rank_threshold = 1e-12, Eigen::VectorXd* reduced_rhs = nullptr) const;
 
   // x_i = x_i [+] dx_i for every variable block.
   void applyStep(const Eigen::VectorXd& dx) const;

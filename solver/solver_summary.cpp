@@ -22,11 +22,26 @@ const char* toString(TerminationReason reason) {
   return "unknown";
 }
 
-bool SolverSummary::converged() const {
-  return termination == TerminationReason::kFunctionTolerance ||
-         termination == TerminationReason::kGradientTolerance ||
-         termination == TerminationReason::kParameterTolerance;
+const char* terminationToken(TerminationReason reason) {
+  switch (reason) {
+    case TerminationReason::kNotRun: return "not_run";
+    case TerminationReason::kFunctionTolerance: return "function_tolerance";
+    case TerminationReason::kGradientTolerance: return "gradient_tolerance";
+    case TerminationReason::kParameterTolerance: return "parameter_tolerance";
+    case TerminationReason::kMaxIterations: return "max_iterations";
+    case TerminationReason::kLambdaTooLarge: return "lambda_too_large";
+    case TerminationReason::kInitialCostFailed: return "initial_cost_failed";
+    case TerminationReason::kNoParameters: return "no_parameters";
+  }
+  return "unknown";
 }
+
+bool isConverged(TerminationReason reason) {
+  return reason == TerminationReason::kFunctionTolerance || reason == TerminationReason::kGradientTolerance ||
+         reason == TerminationReason::kParameterTolerance;
+}
+
+bool SolverSummary::converged() const { return isConverged(termination); }
 
 namespace {
 

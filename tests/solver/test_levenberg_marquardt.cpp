@@ -54,6 +54,51 @@ TEST_CASE("LM: Rosenbrock reaches (1, 1)", "[lm]") {
   CHECK(s.accepted_steps > 0);
 }
 
+// The absolute function tolerance ends the solve at the first trial step
+// whose cost change is at most that amount, and not before: every earlier
+// step changed the cost by more.
+TEST_CASE("LM: the absolute function tolerance stops at the first small enough change", "[lm]") {
+  auto rosenbrock = [](Problem& problem) {
+    auto x = problem.addParameterBlock(ParameterBlock::euclidean(Eigen::Vector2d(-1.2, 1.0)));
+    problem.addFactor(std::make_shared<FunctionFactor>(
+                          2, 2,
+                          [](const double* v, double* r, double* J) {
+                            r[0] = 10.0 * (v[1] - v[0] * v[0]);
+                            r[1] = 1.0 - v[0];
+                            if (J) {
+                              J[0] = -20.0 * v[0]; J[1] = 10.0;
+                              J[2] = -1.0;         J[3] = 0.0;
+                            }
+                            return true;
+                          },
+                          "rosenbrock"),
+                      {x});
+  };
+  Problem tight_problem, loose_problem;
+  rosenbrock(tight_problem);
+  rosenbrock(loose_problem);
+  const SolverSummary tight = solve(tight_problem, tightOptions());
+  SolverOptions o = tightOptions();
+  o.function_tolerance_absolute = 1e-3;
+  const SolverSummary loose = solve(loose_problem, o);
+  INFO(loose.report());
+  REQUIRE(loose.termination == TerminationReason::kFunctionTolerance);
+  CHECK(loose.converged());
+  CHECK(loose.iterations < tight.iterations);
+  REQUIRE_FALSE(loose.iteration_log.empty());
+  CHECK(std::abs(loose.iteration_log.back().cost_change) <= 1e-3);
+  for (std::size_t i = 0; i + 1 < loose.iteration_log.size(); ++i) {
+    CHECK(std::abs(loose.iteration_log[i].cost_change) > 1e-3);
+  }
+  // Rosenbrock / 2 near (1, 1) is about |x - 1|^2 scaled by its curvature:
+  // a cost change of 1e-3 leaves the cost itself small, not at the minimum.
+  CHECK(loose.final_cost < 1e-2);
+  CHECK(loose.final_cost > tight.final_cost);
+  CHECK(std::string(terminationToken(loose.termination)) == "function_tolerance");
+  CHECK(std::string(terminationToken(TerminationReason::kMaxIterations)) == "max_iterations");
+  CHECK_FALSE(isConverged(TerminationReason::kMaxIterations));
+}
+
 TEST_CASE("LM: Powell's singular function reaches 0", "[lm]") {
   // r = [x1 + 10 x2, sqrt5 (x3 - x4), (x2 - 2 x3)^2, sqrt10 (x1 - x4)^2], start (3, -1, 0, 1).
   Problem problem;

@@ -290,3 +290,95 @@ TEST_CASE("marginalization: landmarks flagged eliminated go first, with the same
   CHECK(a.prior->costOffset() + 0.5 * a.prior->residualAtLinearizationPoint().squaredNorm() ==
         Approx(b.prior->costOffset() + 0.5 * b.prior->residualAtLinearizationPoint().squaredNorm()).epsilon(1e-9));
 }
+
+namespace {
+
+Eigen::MatrixXd schurOnto(const Eigen::MatrixXd& H, int nk) {
+  const int nd = static_cast<int>(H.rows()) - nk;
+  return H.topLeftCorner(nk, nk) -
+         H.topRightCorner(nk, nd) * H.bottomRightCorner(nd, nd).ldlt().solve(H.bottomLeftCorner(nd, nk));
+}
+
+Eigen::VectorXd schurRhs(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, int nk) {
+  const int nd = static_cast<int>(H.rows()) - nk;
+  return g.head(nk) - H.topRightCorner(nk, nd) * H.bottomRightCorner(nd, nd).ldlt().solve(g.tail(nd));
+}
+
+}  // namespace
+
+// Kept a (2), dropped d (2) and a landmark l (3, eliminated). Factors:
+// f_dl on (d, l), f_al on (a, l) (the one measured again), f_ad on (a, d).
+// With f_al remeasured the prior is the Schur complement of all factors
+// onto a minus that of f_al alone (l minimized out): adding f_al back to
+// the prior gives exactly the marginal of the whole problem, no more.
+TEST_CASE("marginalization: remeasured factors are not counted twice", "[marginalization]") {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto randm = [&](int r, int c) {
+    Eigen::MatrixXd m(r, c);
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < c; ++j) m(i, j) = n(rng);
+    return m;
+  };
+  Problem problem;
+  auto a = problem.addParameterBlock(ParameterBlock::euclidean(Eigen::Vector2d(0.3, -0.2)));
+  auto d = problem.addParameterBlock(ParameterBlock::euclidean(Eigen::Vector2d(0.1, 0.4)));
+  auto l = problem.addParameterBlock(ParameterBlock::euclidean(Eigen::Vector3d(-0.5, 0.2, 0.7)));
+  l->setEliminated(true);
+  const Eigen::MatrixXd A_dl_d = randm(4, 2), A_dl_l = randm(4, 3), A_al_a = randm(5, 2), A_al_l = randm(5, 3);
+  const Eigen::MatrixXd A_ad_a = randm(2, 2), A_ad_d = randm(2, 2);
+  const Eigen::VectorXd c_dl = randm(4, 1), c_al = randm(5, 1), c_ad = randm(2, 1);
+  problem.addFactor(std::make_shared<LinearFactor>(std::vector<Eigen::MatrixXd>{A_dl_d, A_dl_l}, c_dl), {d, l});
+  const FactorId f_al =
+      problem.addFactor(std::make_shared<LinearFactor>(std::vector<Eigen::MatrixXd>{A_al_a, A_al_l}, c_al), {a, l});
+  const FactorId f_ad =
+      problem.addFactor(std::make_shared<LinearFactor>(std::vector<Eigen::MatrixXd>{A_ad_a, A_ad_d}, c_ad), {a, d});
+
+  // The dense model over [a, d, l]: H = A^T A, g = A^T r at the values.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(11, 7);
+  A.block(0, 2, 4, 2) = A_dl_d;
+  A.block(0, 4, 4, 3) = A_dl_l;
+  A.block(4, 0, 5, 2) = A_al_a;
+  A.block(4, 4, 5, 3) = A_al_l;
+  A.block(9, 0, 2, 2) = A_ad_a;
+  A.block(9, 2, 2, 2) = A_ad_d;
+  Eigen::VectorXd x(7);
+  x << a->vector(), d->vector(), l->vector();
+  Eigen::VectorXd c(11);
+  c << c_dl, c_al, c_ad;
+  const Eigen::VectorXd r = A * x - c;
+  const Eigen::MatrixXd H = A.transpose() * A;
+  const Eigen::VectorXd g = A.transpose() * r;
+  // f_al alone over [a, l] (5 rows: l does not absorb it all).
+  Eigen::MatrixXd A2(5, 5);
+  A2 << A_al_a, A_al_l;
+  Eigen::VectorXd x2(5);
+  x2 << a->vector(), l->vector();
+  const Eigen::MatrixXd H2 = A2.transpose() * A2;
+  const Eigen::VectorXd g2 = A2.transpose() * (A2 * x2 - c_al);
+  const Eigen::MatrixXd expected_H = schurOnto(H, 2) - schurOnto(H2, 2);
+  const Eigen::VectorXd expected_g = schurRhs(H, g, 2) - schurRhs(H2, g2, 2);
+
+  MarginalizationOptions mo;
+  mo.apply_to_problem = false;
+  mo.remeasured = {f_al};
+  const MarginalizationResult m = marginalize(problem, {d, l}, mo);
+  REQUIRE(m.prior);
+  const Eigen::MatrixXd& J = m.prior->jacobian();
+  const Eigen::MatrixXd Hp = J.transpose() * J;
+  const Eigen::VectorXd gp = J.transpose() * m.prior->residualAtLinearizationPoint();
+  // Rounding of 7x7 dense eliminations with O(1) entries.
+  CHECK((Hp - expected_H).norm() <= 1e-9 * expected_H.norm());
+  CHECK((gp - expected_g).norm() <= 1e-9 * (expected_g.norm() + 1.0));
+  // Without the option the prior is the whole marginal, larger by f_al's.
+  mo.remeasured.clear();
+  const MarginalizationResult whole = marginalize(problem, {d, l}, mo);
+  const Eigen::MatrixXd Hw = whole.prior->jacobian().transpose() * whole.prior->jacobian();
+  CHECK((Hw - schurOnto(H, 2)).norm() <= 1e-9 * Hw.norm());
+  CHECK((Hw - Hp - schurOnto(H2, 2)).norm() <= 1e-9 * Hw.norm());
+  REQUIRE(schurOnto(H2, 2).norm() > 1e-3 * Hw.norm());  // the subtraction is not empty
+
+  // A remeasured factor must touch kept blocks and dropped landmarks only.
+  mo.remeasured = {f_ad};
+  CHECK_THROWS_WITH(marginalize(problem, {d, l}, mo), Catch::Contains("neither kept nor a dropped landmark"));
+}

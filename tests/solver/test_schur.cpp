@@ -186,3 +186,58 @@ TEST_CASE("Schur: a factor over two eliminated blocks is a clear error", "[schur
                     {a, b});
   CHECK_THROWS_WITH(solve(problem), Catch::Contains("touches two eliminated blocks"));
 }
+
+// reducedInformation is the Schur complement of the full H onto the reduced
+// blocks: H_rr - H_re H_ee^-1 H_er from the dense H (every landmark is seen
+// from >= 3 poses, so H_ee is invertible). Rounding tolerance as above.
+TEST_CASE("Schur: reducedInformation equals the dense Schur complement, its rhs the reduced step", "[schur]") {
+  SmallBA ba(10);
+  NormalEquations eq;
+  eq.build(ba.factorPtrs(), ba.freeBlocks(), /*eliminate=*/true, /*dense_reduced=*/true);
+  REQUIRE(eq.linearize());
+  const Eigen::MatrixXd H = eq.denseHessian();
+  const int r = eq.reducedSize();
+  const int e = eq.totalSize() - r;
+  REQUIRE(e == 3 * 40);
+  const Eigen::MatrixXd H_ee = H.bottomRightCorner(e, e);
+  const Eigen::MatrixXd S_ref =
+      H.topLeftCorner(r, r) - H.topRightCorner(r, e) * H_ee.ldlt().solve(H.bottomLeftCorner(e, r));
+  Eigen::VectorXd rhs;
+  const Eigen::MatrixXd S = eq.reducedInformation(1e-12, &rhs);
+  CHECK((S - S_ref).norm() <= 1e-9 * S_ref.norm());
+  // The reduced right-hand side gives the reduced part of the full
+  // Gauss-Newton step H dx = b.
+  const Eigen::VectorXd dx_full = H.ldlt().solve(eq.rhs());
+  const Eigen::VectorXd dx_reduced = S.ldlt().solve(rhs);
+  CHECK((dx_reduced - dx_full.head(r)).norm() <= 1e-9 * dx_full.head(r).norm());
+}
+
+// An eliminated block that a rank-1 factor alone touches has a null
+// direction in H_ee; the pseudo-inverse drops it (an inverse would fail),
+// and the reduced information is what is left to the pose.
+TEST_CASE("Schur: reducedInformation drops an eliminated block's null directions", "[schur]") {
+  Problem problem;
+  auto x = problem.addParameterBlock(ParameterBlock::euclidean(Eigen::Vector2d::Zero()));
+  auto l = problem.addParameterBlock(ParameterBlock::euclidean(Eigen::Vector2d::Zero()));
+  l->setEliminated(true);
+  // r1 = [1 0] x + [1 0] l - 1: x_0 + l_0 (l_1 unseen); r2 = x - 0 (weight 2).
+  Eigen::MatrixXd row(1, 2);
+  row << 1.0, 0.0;
+  problem.addFactor(std::make_shared<LinearFactor>(std::vector<Eigen::MatrixXd>{row, row}, Eigen::VectorXd::Ones(1)),
+                    {x, l});
+  problem.addFactor(std::make_shared<LinearFactor>(std::vector<Eigen::MatrixXd>{2.0 * Eigen::Matrix2d::Identity()},
+                                                   Eigen::Vector2d::Zero()),
+                    {x});
+  NormalEquations eq;
+  std::vector<const FactorEntry*> factors;
+  for (const auto& f : problem.factors()) factors.push_back(&f);
+  eq.build(factors, {x, l}, true, true);
+  REQUIRE(eq.linearize());
+  // H_xx = diag(1 + 4, 4), H_xl = diag(1, 0), H_ll = diag(1, 0):
+  // S = H_xx - H_xl H_ll^+ H_lx = diag(4, 4): l_0 absorbs r1 entirely.
+  const Eigen::MatrixXd S = eq.reducedInformation();
+  REQUIRE(S.rows() == 2);
+  CHECK(S(0, 0) == Approx(4.0).epsilon(1e-12));
+  CHECK(S(1, 1) == Approx(4.0).epsilon(1e-12));
+  CHECK(std::abs(S(0, 1)) < 1e-12);
+}
