@@ -20,7 +20,8 @@ namespace {
 const std::string kTmp = std::string(BALINS_TEST_TMP_DIR) + "/ablate_tables";
 
 // The keys readEvaluationMetrics needs (format balins-eval/1) and run.json's.
-void writeRun(const std::string& dir, double ate, double are, double ms, double fps) {
+void writeRun(const std::string& dir, double ate, double are, double ms, double fps, double iterations = -1.0,
+              double converged = -1.0) {
   makeDirectories(dir);
   std::ostringstream m;
   m << "{\"format\": \"balins-eval/1\", \"matched_poses\": 100, \"alignment\": \"se3\", "
@@ -30,7 +31,10 @@ void writeRun(const std::string& dir, double ate, double are, double ms, double 
   writeText(dir + "/metrics.json", m.str());
   std::ostringstream r;
   r << "{\"format\": \"balins-run/1\", \"duration_s\": 20, \"processing_s\": 2, "
-    << "\"state_estimation_ms_per_keyframe\": " << ms << ", \"equivalent_fps\": " << fps << "}\n";
+    << "\"state_estimation_ms_per_keyframe\": " << ms << ", \"equivalent_fps\": " << fps;
+  if (iterations >= 0.0) r << ", \"lm_iterations_per_window\": " << iterations;
+  if (converged >= 0.0) r << ", \"windows_converged_fraction\": " << converged;
+  r << "}\n";
   writeText(dir + "/run.json", r.str());
 }
 
@@ -54,8 +58,8 @@ AblationPlan handMadePlan(const std::string& out) {
                    {"ff_lins", "/x/ff_lins.yaml"}};
   // Values chosen so that the means are exact in 3 decimals (hand-computed below).
   writeRun(runDir(plan, "seq_a", "sigma_0.01"), 1.0, 0.5, 10.0, 100.0);
-  writeRun(runDir(plan, "seq_a", "proposed"), 1.25, 0.4, 19.5, 104.0);
-  writeRun(runDir(plan, "seq_b", "proposed"), 0.75, 0.6, 20.5, 120.0);
+  writeRun(runDir(plan, "seq_a", "proposed"), 1.25, 0.4, 19.5, 104.0, 8.5, 0.75);
+  writeRun(runDir(plan, "seq_b", "proposed"), 0.75, 0.6, 20.5, 120.0, 9.5, 0.55);
   writeRun(runDir(plan, "seq_a", "ff_lins"), 1.5, 0.41, 27.7, 48.0);
   writeRun(runDir(plan, "seq_b", "ff_lins"), 2.5, 0.65, 27.3, 50.0);
   const std::string failed = runDir(plan, "seq_b", "sigma_0.01");
@@ -89,6 +93,20 @@ TEST_CASE("ablate tables: Table IV/VI layout, numbers, failed and invalid averag
   CHECK(lineStartingWith(vi, "| *seq_b*") == "| *seq_b* | failed | 0.600 / 0.750 |");
   CHECK(lineStartingWith(vi, "| Average") == "| Average | invalid | 0.500 / 1.000 |");
   CHECK(vi.find("FF-LINS") == std::string::npos);
+
+  // The solve cost: (8.5 + 9.5) / 2 = 9.0 iterations, (75 + 55) / 2 = 65 %
+  // and (19.5 + 20.5) / 2 = 20.0 ms; the
+  // failed column is invalid, a run.json without the keys gives "-".
+  const std::string cost = formatTableVICost(grid);
+  CHECK(lineStartingWith(cost, "| LM iterations") == "| LM iterations per window | invalid | 9.0 |");
+  CHECK(lineStartingWith(cost, "| Windows converged") == "| Windows converged before the caps (%) | invalid | 65 |");
+  CHECK(lineStartingWith(cost, "| State estimation") == "| State estimation per keyframe (ms) | invalid | 20.0 |");
+  const ResultGrid without_keys = collectResults(handMadePlan(kTmp + "/grid_no_keys"));
+  ResultGrid one = without_keys;
+  one.variants = {"sigma_0.01"};
+  one.sequences = {"seq_a"};
+  one.runs = {{without_keys.runs[0][0]}};
+  CHECK(lineStartingWith(formatTableVICost(one), "| LM iterations") == "| LM iterations per window | - |");
 }
 
 TEST_CASE("ablate tables: Table V running time and equivalent FPS", "[ablate]") {

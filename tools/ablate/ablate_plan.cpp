@@ -24,8 +24,10 @@ const KnownVariant kKnownVariants[] = {
     {"selection_second", "Second point"},
     {"selection_middle", "Middle point"},
     {"selection_furthest", "Furthest point"},
-    {"algebraic_fit", "Algebraic plane fit"},
-    {"tiny_terms", "Algebraic fit with the tiny terms"},
+    {"algebraic_fit", "Thickness, algebraic plane fit"},
+    {"tiny_terms", "Thickness, algebraic fit with the tiny terms"},
+    {"formulation_thickness", "Thickness (paper's residual)"},
+    {"formulation_thickness_curvature", "Thickness with its curvature"},
     {"proposed", "Proposed (BA-LINS)"},
     {"ff_lins", "FF-LINS"},
 };

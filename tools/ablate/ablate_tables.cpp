@@ -1,5 +1,6 @@
 #include "tools/ablate/ablate_tables.h"
 
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <sstream>
@@ -86,6 +87,27 @@ std::string formatTableIV(const ResultGrid& grid) { return accuracyTable(grid, c
 
 std::string formatTableVI(const ResultGrid& grid) { return accuracyTable(grid, ablationColumns(grid)); }
 
+std::string formatTableVICost(const ResultGrid& g) {
+  const std::vector<std::size_t> cols = ablationColumns(g);
+  if (cols.empty()) return "(no variant of this table in the ablation)\n";
+  std::string t = header("Average over the sequences", g, cols);
+  const auto row = [&](const std::string& name, const std::function<double(const RunOutcome&)>& f, double scale,
+                       int decimals) {
+    t += "| " + name + " |";
+    for (std::size_t v : cols) {
+      double mean = 0.0;
+      const bool ok = columnMean(g, v, f, &mean);
+      t += " " + (!ok ? std::string("invalid") : std::isnan(mean) ? std::string("-") : fixed(scale * mean, decimals)) +
+           " |";
+    }
+    t += "\n";
+  };
+  row("LM iterations per window", [](const RunOutcome& r) { return r.iterations_per_window; }, 1.0, 1);
+  row("Windows converged before the caps (%)", [](const RunOutcome& r) { return r.converged_fraction; }, 100.0, 0);
+  row("State estimation per keyframe (ms)", [](const RunOutcome& r) { return r.ms_per_keyframe; }, 1.0, 1);
+  return t;
+}
+
 std::string formatTableV(const ResultGrid& g) {
   const std::vector<std::size_t> cols = comparisonColumns(g);
   if (cols.empty()) return "(no variant of this table in the ablation)\n";
@@ -134,7 +156,8 @@ std::string formatTables(const ResultGrid& grid) {
      << formatTableV(grid)
      << "\nEquivalent FPS = sequence duration / total processing time x LiDAR frame rate.\n"
      << "\n## Table VI: AREs and ATEs with different configurations\n\n"
-     << formatTableVI(grid);
+     << formatTableVI(grid) << "\nTheir solve cost:\n\n"
+     << formatTableVICost(grid);
   std::string failures;
   for (std::size_t s = 0; s < grid.sequences.size(); ++s) {
     for (std::size_t v = 0; v < grid.variants.size(); ++v) {

@@ -37,6 +37,11 @@ RunOutcome readRunOutcome(const std::string& run_dir) {
     r.equivalent_fps = run.at("equivalent_fps", what).asNumber(what + " equivalent_fps");
     r.duration_s = run.at("duration_s", what).asNumber(what + " duration_s");
     r.processing_s = run.at("processing_s", what).asNumber(what + " processing_s");
+    const auto optional = [&](const std::string& key) {
+      return run.has(key) && !run.at(key, what).isNull() ? run.at(key, what).asNumber(what + " " + key) : std::nan("");
+    };
+    r.iterations_per_window = optional("lm_iterations_per_window");
+    r.converged_fraction = optional("windows_converged_fraction");
     r.ok = true;
   } catch (const std::exception& e) {
     r = RunOutcome{};

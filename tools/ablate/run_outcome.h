@@ -16,6 +16,10 @@ struct RunOutcome {
   double equivalent_fps = std::nan("");  // run.json equivalent_fps (duration / processing x frame rate)
   double duration_s = std::nan("");      // run.json duration_s
   double processing_s = std::nan("");    // run.json processing_s
+  // run.json lm_iterations_per_window and windows_converged_fraction (NaN
+  // in a run.json written before they existed).
+  double iterations_per_window = std::nan("");
+  double converged_fraction = std::nan("");
 };
 
 // A run is finished when `balins run` wrote both metrics.json and run.json
