@@ -9,6 +9,7 @@ add_library(balins_core
   prior_factors.cpp
   lidar_constraints.cpp
   calibration_random_walk.cpp
+  calibration_observability.cpp
   sliding_window.cpp
   window_solver.cpp
   estimator.cpp

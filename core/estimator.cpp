@@ -53,6 +53,9 @@ const EstimatorOptions& validated(const EstimatorOptions& options) {
 
 StaticInitOptions initOptions(const EstimatorOptions& o) {
   StaticInitOptions s = o.initialization;
+  const ImuNoise noise = toSi(o.imu_noise);
+  s.gyro_mean_max += 3.0 * noise.gyro_turn_on_bias_std;
+  s.accel_norm_tolerance += 3.0 * noise.accel_turn_on_bias_std;
   s.gravity = gravityMagnitude(o.gravity);
   s.earth_rate_w = earthRateInWorld(o.earth_rotation);
   s.stream.max_gap = o.imu_max_gap;
@@ -86,6 +89,7 @@ struct Estimator::Impl {
   std::string last_init_message;
   bool initialized = false;
   double init_time = 0.0;
+  BiasPrior bias_prior;
   std::unique_ptr<InsMechanization> ins;
   std::deque<LidarFrame> pending_frames;
   double last_frame_timestamp = -std::numeric_limits<double>::infinity();
@@ -169,9 +173,14 @@ struct Estimator::Impl {
     ins = std::make_unique<InsMechanization>(io, r.state, r.sample_at_state);
     initialized = true;
     init_time = r.state.t;
+    const BiasStds stds = initialBiasStds(options);
+    bias_prior = BiasPrior{r.state.bg, r.state.ba, stds.gyro, stds.accel};
     emit(EventKind::kInitialized, r.state.t,
          "static initialization from the still period t=[" + fmt(r.still_begin) + ", " + fmt(r.still_end) +
-             "] s: gyro bias " + fmt(r.state.bg.norm() / kDegToRad * 3600.0, 1) + " deg/h");
+             "] s: gyro bias " + fmt(r.state.bg.norm() / kDegToRad * 3600.0, 1) + " deg/h, accelerometer bias " +
+             "along gravity " + fmt(r.state.ba.norm() / (1e-3 * kStandardGravity), 2) + " mg; bias priors " +
+             fmt(stds.gyro / kDegToRad * 3600.0, 1) + " deg/h, " + fmt(stds.accel / (1e-3 * kStandardGravity), 2) +
+             " mg (1 sigma)");
     emitRealtime();
     for (const ImuSample& s : r.samples_after) {
       ins->addSample(s);
@@ -353,7 +362,15 @@ struct Estimator::Impl {
     timing->second_solve = o.second_solve;
     timing->first_iterations = o.first_iterations;
     timing->second_iterations = o.second_iterations;
+    timing->first_termination = o.first_termination;
+    timing->second_termination = o.second_termination;
+    ++stats.solved_windows;
+    const TerminationReason last =
+        o.second_termination != TerminationReason::kNotRun ? o.second_termination : o.first_termination;
+    if (!o.rejected && isConverged(last)) ++stats.converged_windows;
+    if (isConverged(o.first_termination)) ++stats.first_step_converged_windows;
     timing->lidar_factors = o.lidar_factors;
+    timing->held_calibration_directions = o.held_calibration_directions;
     timing->culled_factors = o.culled_factors;
     for (const EstimatorEvent& e : o.events) {
       switch (e.kind) {
@@ -419,6 +436,11 @@ bool Estimator::isInitialized() const { return impl_->initialized; }
 bool Estimator::latestPose(RealtimePose* pose) const {
   if (!impl_->has_latest_pose) return false;
   *pose = impl_->latest_pose;
+  return true;
+}
+bool Estimator::initialBiasPrior(BiasPrior* prior) const {
+  if (!impl_->initialized) return false;
+  *prior = impl_->bias_prior;
   return true;
 }
 CalibrationEstimate Estimator::calibration() const {

@@ -99,6 +99,8 @@ class Estimator {
   bool isInitialized() const;
   // The latest real-time pose; false before initialization.
   bool latestPose(RealtimePose* pose) const;
+  // The first keyframe's bias prior; false before initialization.
+  bool initialBiasPrior(BiasPrior* prior) const;
   // The current extrinsic and t_d estimates.
   CalibrationEstimate calibration() const;
   const EstimatorOptions& options() const;

@@ -44,6 +44,7 @@ void visitInitializationSection(EstimatorOptions& o, Visitor& v) {
   v.real("accel_norm_tolerance", s.accel_norm_tolerance);
   v.real("gyro_mean_change_max", s.gyro_mean_change_max);
   v.real("accel_mean_change_max", s.accel_mean_change_max);
+  v.boolean("accel_bias_along_gravity", s.accel_bias_along_gravity);
   v.boolean("wait_for_motion", s.wait_for_motion);
   v.realOrInfinity("max_wait", s.max_wait);  // 0 in YAML: wait forever
 }
@@ -90,6 +91,10 @@ void visitMeasurementSection(EstimatorOptions& o, Visitor& v) {
                  {"furthest", SamePlaneSelection::kFurthest}});
   v.enumeration("jacobian", o.ba.jacobian,
                 {{"paper", BaJacobian::kPaper}, {"with_plane_terms", BaJacobian::kWithPlaneTerms}});
+  v.enumeration("formulation", o.formulation,
+                {{"thickness", BaFormulation::kThickness},
+                 {"thickness_curvature", BaFormulation::kThicknessCurvature},
+                 {"plane_landmarks", BaFormulation::kPlaneLandmarks}});
   v.enumeration("plane_fit", o.ba.fit,
                 {{"algebraic", PlaneFitMethod::kAlgebraic},
                  {"total_least_squares", PlaneFitMethod::kTotalLeastSquares}});
@@ -108,7 +113,10 @@ void visitOptimizationSection(EstimatorOptions& o, Visitor& v) {
   v.real("outlier_chi2", p.outlier_chi2);
   v.real("huber_delta", p.huber_delta);
   v.integer("num_threads", p.num_threads);
+  v.real("min_cost_change", p.min_cost_change);
+  v.real("exact_robust_curvature_below", p.exact_robust_curvature_below);
   v.boolean("first_estimate_jacobians", p.first_estimate_jacobians);
+  v.boolean("subtract_remeasured_planes", p.subtract_remeasured_planes);
 }
 
 template <class Visitor>
@@ -123,6 +131,9 @@ void visitCalibrationSection(EstimatorOptions& o, Visitor& v) {
   v.real("td_reset_threshold", c.td_reset_threshold);
   v.real("extrinsic_prior_position_std", c.extrinsic_prior_position_std);
   v.real("extrinsic_prior_rotation_std_deg", c.extrinsic_prior_rotation_std_deg);
+  v.real("min_information_ratio", c.min_information_ratio);
+  v.real("correction_chi2", c.correction_chi2);
+  v.real("time_delay_guess_std", c.time_delay_guess_std);
   v.real("extrinsic_random_walk_position", c.extrinsic_random_walk_position);
   v.real("extrinsic_random_walk_rotation_deg", c.extrinsic_random_walk_rotation_deg);
   v.real("time_delay_random_walk", c.time_delay_random_walk);

@@ -23,6 +23,18 @@ MeasurementModel parseMeasurementModel(const std::string& name) {
   throw std::invalid_argument("unknown measurement model '" + name + "' (expected ba_lins or ff_lins)");
 }
 
+const char* toString(BaFormulation formulation) {
+  switch (formulation) {
+    case BaFormulation::kThickness:
+      return "thickness";
+    case BaFormulation::kThicknessCurvature:
+      return "thickness_curvature";
+    case BaFormulation::kPlaneLandmarks:
+      return "plane_landmarks";
+  }
+  return "?";
+}
+
 const char* toString(EventKind kind) {
   switch (kind) {
     case EventKind::kInitialized:
@@ -67,6 +79,9 @@ void validate(const EstimatorOptions& o) {
           "at least one iteration is needed");
   require(positive(o.optimization.outlier_chi2), "optimization.outlier_chi2", "must be > 0");
   require(positive(o.optimization.huber_delta), "optimization.huber_delta", "must be > 0");
+  require(nonNegative(o.optimization.min_cost_change), "optimization.min_cost_change", "must be >= 0");
+  require(nonNegative(o.optimization.exact_robust_curvature_below) && o.optimization.exact_robust_curvature_below < 1.0,
+          "optimization.exact_robust_curvature_below", "must be in [0, 1)");
   require(nonNegative(o.deskew_pose_step) && o.deskew_pose_step <= 0.05, "lidar.deskew_pose_step",
           "must be in [0, 0.05] s (0: exact)");
   require(o.optimization.num_threads >= 1, "optimization.num_threads", "must be >= 1");
@@ -80,6 +95,10 @@ void validate(const EstimatorOptions& o) {
           "must be > 0");
   require(positive(o.calibration.extrinsic_prior_rotation_std_deg), "calibration.extrinsic_prior_rotation_std_deg",
           "must be > 0");
+  require(nonNegative(o.calibration.min_information_ratio), "calibration.min_information_ratio",
+          "must be >= 0 (0: no observability test)");
+  require(positive(o.calibration.time_delay_guess_std), "calibration.time_delay_guess_std", "must be > 0");
+  require(nonNegative(o.calibration.correction_chi2), "calibration.correction_chi2", "must be >= 0");
   require(nonNegative(o.calibration.extrinsic_random_walk_position), "calibration.extrinsic_random_walk_position",
           "must be >= 0 (0: no walk)");
   require(nonNegative(o.calibration.extrinsic_random_walk_rotation_deg),
@@ -89,8 +108,9 @@ void validate(const EstimatorOptions& o) {
   require(positive(o.priors.position_std), "priors.position_std", "must be > 0");
   require(positive(o.priors.attitude_std_deg), "priors.attitude_std_deg", "must be > 0");
   require(positive(o.priors.velocity_std), "priors.velocity_std", "must be > 0");
-  require(nonNegative(o.priors.gyro_bias_std), "priors.gyro_bias_std", "must be >= 0 (0: the IMU noise's)");
-  require(nonNegative(o.priors.accel_bias_std), "priors.accel_bias_std", "must be >= 0 (0: the IMU noise's)");
+  require(nonNegative(o.priors.gyro_bias_std), "priors.gyro_bias_std", "must be >= 0 (0: the IMU's in-run bias std)");
+  require(nonNegative(o.priors.accel_bias_std), "priors.accel_bias_std",
+          "must be >= 0 (0: the IMU's turn-on bias figure)");
   require(positive(o.priors.gyro_bias_bound_deg_h), "priors.gyro_bias_bound_deg_h", "must be > 0");
   require(positive(o.priors.accel_bias_bound_mgal), "priors.accel_bias_bound_mgal", "must be > 0");
   require(o.failure.min_lidar_constraints >= 0, "failure.min_lidar_constraints", "must be >= 0");
@@ -105,6 +125,10 @@ void validate(const EstimatorOptions& o) {
   require(positive(o.keyframe.max_interval), "keyframe.max_interval", "must be > 0");
   require(positive(o.keyframe.max_translation), "keyframe.max_translation", "must be > 0");
   require(positive(o.keyframe.max_rotation_deg), "keyframe.max_rotation_deg", "must be > 0");
+  require(!o.ba.second_order_curvature, "ba.second_order_curvature",
+          "is set by formulation (kThicknessCurvature), not directly");
+  require(o.formulation != BaFormulation::kThicknessCurvature || o.ba.fit == PlaneFitMethod::kTotalLeastSquares,
+          "formulation", "thickness_curvature needs the total-least-squares plane fit (measurement.plane_fit)");
   try {
     validate(o.preprocess);
     validate(o.association);
@@ -113,6 +137,23 @@ void validate(const EstimatorOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("EstimatorOptions: ") + e.what());
   }
+}
+
+BiasStds initialBiasStds(const EstimatorOptions& o) {
+  const ImuNoise noise = toSi(o.imu_noise);
+  BiasStds stds;
+  stds.gyro = o.priors.gyro_bias_std > 0.0 ? o.priors.gyro_bias_std : noise.gyro_bias_std;
+  if (o.priors.accel_bias_std > 0.0) {
+    stds.accel = o.priors.accel_bias_std;
+  } else {
+    const double turn_on = noise.accel_turn_on_bias_std > 0.0 ? noise.accel_turn_on_bias_std
+                                                              : kUnstatedAccelTurnOnBiasMg * 1e-3 * kStandardGravity;
+    stds.accel = std::max(turn_on, noise.accel_bias_std);
+  }
+  // A zero std would make the prior singular.
+  stds.gyro = std::max(stds.gyro, 1e-9);
+  stds.accel = std::max(stds.accel, 1e-9);
+  return stds;
 }
 
 }  // namespace balins

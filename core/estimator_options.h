@@ -31,6 +31,23 @@ enum class MeasurementModel {
 const char* toString(MeasurementModel model);
 MeasurementModel parseMeasurementModel(const std::string& name);  // "ba_lins" | "ff_lins"
 
+// How BA-LINS turns a same-plane measurement into residuals
+// (docs/design.md, "The plane-point BA formulations").
+enum class BaFormulation {
+  // The paper's residual, the plane thickness Gamma / sigma_Gamma (eqs.
+  // 9-10), one per cluster, Gauss-Newton (J^T J, eqs. 11-13).
+  kThickness,
+  // The same residual with its second-order curvature r d2r (projected
+  // onto the PSD cone) added to the solver's H: the cost's true Hessian.
+  // Needs the total-least-squares fit.
+  kThicknessCurvature,
+  // One residual per point, eps_i / sigma_eps, with the cluster's plane as
+  // a 3-dof landmark eliminated by the Schur complement: the
+  // maximum-likelihood cost of Gaussian point noise (N Gamma / sigma^2).
+  kPlaneLandmarks,
+};
+const char* toString(BaFormulation formulation);
+
 // LiDAR-IMU extrinsic T_b_r and time delay t_d (t_imu = t_lidar + t_d).
 struct CalibrationOptions {
   Eigen::Vector3d p_b_r = Eigen::Vector3d::Zero();            // m, initial guess: LiDAR origin in b
@@ -47,16 +64,34 @@ struct CalibrationOptions {
   double td_reset_threshold = 0.2;   // s
   double extrinsic_prior_position_std = 0.1;  // m, prior about the initial guess (FF-LINS)
   double extrinsic_prior_rotation_std_deg = 1.0;  // deg (FF-LINS)
+  // Observability gating (core/calibration_observability.h): in each solve,
+  // a direction of the free calibration (extrinsic, t_d) is estimated only
+  // where the window's LiDAR and IMU factors constrain it at least
+  // min_information_ratio times better than the guess is known (the
+  // extrinsic prior's stds and time_delay_guess_std), or at least as well
+  // as the guess while the step they ask along it is significant (its
+  // chi-square >= correction_chi2: the guess is wrong there by more than
+  // the data's noise); the others are held at their current value for the
+  // solve. min_information_ratio 0: no test (FF-LINS).
+  // Why that strict: an extrinsic pitch or roll error tilts the LiDAR
+  // odometry against gravity (on 200 m, 0.06 deg is 0.2 m of vertical
+  // drift), and a ground robot's data determine them only through its
+  // accelerations; moved on noise they cost accuracy that a correct guess
+  // had (docs/measurements.md, "Online calibration").
+  double min_information_ratio = 100.0;  // 100: to a tenth of the guess's std
+  double correction_chi2 = 9.0;          // 3 sigma
+  // s: how well the t_d guess is known. Only the gating uses it: t_d has no
+  // prior (as in FF-LINS).
+  double time_delay_guess_std = 0.01;
   // Random walk of the calibration in the marginalization prior
   // (core/calibration_random_walk.h): the prior forgets calibration evidence
   // at these rates, so that an estimate locked in by early, poorly excited
-  // windows can still move; 0 turns a walk off (FF-LINS: no walk). Over
-  // 60 s the defaults amount to 7.7 cm, 0.15 deg and 3.9 ms: the prior keeps
-  // about a minute of evidence at the accuracy asked of the estimate
-  // (measurements: docs/measurements.md, "Calibration random walk").
-  double extrinsic_random_walk_position = 0.01;      // m / sqrt(s)
-  double extrinsic_random_walk_rotation_deg = 0.02;  // deg / sqrt(s)
-  double time_delay_random_walk = 0.0005;            // s / sqrt(s)
+  // windows could still move. 0 (the default, as FF-LINS): a walk lets a
+  // weakly observable direction wander on noise (docs/measurements.md,
+  // "Online calibration").
+  double extrinsic_random_walk_position = 0.0;      // m / sqrt(s)
+  double extrinsic_random_walk_rotation_deg = 0.0;  // deg / sqrt(s)
+  double time_delay_random_walk = 0.0;              // s / sqrt(s)
 };
 
 // Priors of the first keyframe (FF-LINS static initialization) and the soft
@@ -65,7 +100,16 @@ struct PriorOptions {
   double position_std = 0.1;      // m
   double attitude_std_deg = 0.1;  // deg (roll, pitch and yaw)
   double velocity_std = 0.1;      // m/s
-  // Initial bias priors use the IMU noise's bias std (imu_noise) when <= 0.
+  // The first keyframe's bias priors, about the static initialization's
+  // estimate (initialBiasStds() resolves the defaults):
+  //  - gyro: the still period measures the gyro bias, so the prior is that
+  //    estimate's uncertainty; <= 0: the in-run bias std of imu_noise;
+  //  - accelerometer: only the component along gravity shows while still,
+  //    the others start at 0, so the prior must allow where a bias starts:
+  //    <= 0: the datasheet's turn-on figure of imu_noise (at least the
+  //    in-run std), or kUnstatedAccelTurnOnBiasMg when it states none. The
+  //    in-run std (FF-LINS's choice) would put a typical turn-on bias tens
+  //    of sigmas away, where only strong LiDAR information can move it.
   double gyro_bias_std = 0.0;     // rad/s
   double accel_bias_std = 0.0;    // m/s^2
   // Soft bounds: a zero-mean prior of this std on the newest biases (FF-LINS:
@@ -83,10 +127,31 @@ struct OptimizationOptions {
   bool cull_outliers = true;
   double outlier_chi2 = 3.841;
   double huber_delta = 1.0;     // Huber threshold on the whitened LiDAR residual
+  // Each LM step stops once a trial step changes the cost by less than
+  // this (cost units: 1/2 chi^2 of the whitened residuals), i.e. once the
+  // estimate moves by less than about sqrt(2 x 0.001) = 0.045 of its
+  // standard deviation per iteration: far below its uncertainty (relative
+  // 1e-6 as well, Ceres's default, for large costs). The iteration counts
+  // above are caps; a step that reaches them has not converged.
+  double min_cost_change = 1e-3;
+  // Curvature of residuals in the robust loss's outer zone: the exact
+  // Triggs correction from the iteration whose step lowered the cost by
+  // less than this fraction (solver/levenberg_marquardt.h
+  // exact_robust_curvature_below); 0: the first-order weight throughout.
+  double exact_robust_curvature_below = 0.0;
   int num_threads = 1;          // threads of the window solve (Hessian assembly, F2F association); 1: none started
   // Marginalization prior with first-estimate Jacobians (basalt) instead of
   // FF-LINS's fixed-J prior without them.
   bool first_estimate_jacobians = false;
+  // Plane landmarks marginalized with the oldest keyframe enter the prior
+  // whole (false), or with only what its points add (true; core/
+  // sliding_window.cpp marginalizeOldest). Whole counts twice the
+  // information of the kept keyframes' points that the next solves measure
+  // again; subtracting it drops also what they will not measure again (a
+  // plane that leaves the view). Measured: true helps the handheld
+  // sequences and the calibration's convergence, costs the robot sequences
+  // more (docs/measurements.md, "Online calibration").
+  bool subtract_remeasured_planes = false;
 };
 
 // Failure detection: detected, reported, and the estimator keeps going.
@@ -110,19 +175,17 @@ struct FailureOptions {
   double max_frame_wait = 2.0;           // s
 };
 
-inline PlanePointBaOptions defaultBaOptions() {
-  PlanePointBaOptions o;
-  o.fit = PlaneFitMethod::kTotalLeastSquares;
-  o.jacobian = BaJacobian::kPaper;
-  return o;
-}
-
 struct EstimatorOptions {
   // ---- IMU
   ImuNoiseDatasheet imu_noise;         // datasheet units (imu/imu_noise.h); default: Robot ADIS16465
   GravityOptions gravity;              // default 9.80665 m/s^2
   EarthRotationOptions earth_rotation; // default off (FF-LINS)
-  StaticInitOptions initialization;    // FF-LINS stillness detection (gravity is taken from `gravity`)
+  // FF-LINS stillness detection (gravity is taken from `gravity`). A still
+  // IMU reads its turn-on biases: the tests |mean gyro| < gyro_mean_max and
+  // ||mean f| - g| < accel_norm_tolerance allow 3 turn-on sigmas of
+  // imu_noise beyond these values (a BMI088's 1 deg/s zero-rate offset
+  // would otherwise fail 2 deg/s in one part of twenty).
+  StaticInitOptions initialization;
   double imu_max_gap = 0.05;           // s, a larger gap between IMU samples is an error
   double imu_buffer_duration = 5.0;    // s of IMU history kept for deskewing and re-propagation
   double reintegration_sigma = 6.0;    // preintegration re-integrated when a bias moved more (bias stds)
@@ -139,12 +202,12 @@ struct EstimatorOptions {
   SamePlaneOptions same_plane;         // nearest, adaptive covariance (paper)
   // Plane-point BA factor: paper's Jacobian (eqs. 11-13) with the
   // total-least-squares plane fit, for which that Jacobian is the exact
-  // gradient (envelope theorem, docs/design.md). balins' choice: with FF-LINS's
-  // algebraic fit the paper's Jacobian is inexact and LM converged poorly on
-  // the simulated suite (quick_campus, everything else equal: ATE 0.38 m vs
-  // 0.044 m). plane_fit: algebraic + jacobian: with_plane_terms is Table VI's
-  // "with the tiny terms" variant.
-  PlanePointBaOptions ba = defaultBaOptions();
+  // gradient (envelope theorem, docs/design.md). With FF-LINS's algebraic
+  // fit the paper's Jacobian is inexact (docs/measurements.md, "Plane fit of
+  // the thickness residual"); plane_fit: algebraic + jacobian:
+  // with_plane_terms is Table VI's "with the tiny terms" variant.
+  PlanePointBaOptions ba;              // its second_order_curvature is set by `formulation`, never directly
+  BaFormulation formulation = BaFormulation::kPlaneLandmarks;
   // ---- measurement model and back end
   MeasurementModel model = MeasurementModel::kBaLins;
   double point_to_plane_sigma = 0.1;   // m, FF-LINS point-to-plane whitening
@@ -161,5 +224,17 @@ struct EstimatorOptions {
 
 // Throws std::invalid_argument naming the field when an option is out of range.
 void validate(const EstimatorOptions& options);
+
+// A MEMS-class accelerometer turn-on bias (1 sigma), for an IMU whose
+// datasheet figure is not given: tactical-grade parts state 1-5 mg,
+// consumer MEMS parts 20-60 mg.
+constexpr double kUnstatedAccelTurnOnBiasMg = 10.0;
+
+// The initial bias prior stds (rad/s, m/s^2) that PriorOptions resolves to.
+struct BiasStds {
+  double gyro = 0.0;
+  double accel = 0.0;
+};
+BiasStds initialBiasStds(const EstimatorOptions& options);
 
 }  // namespace balins

@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "solver/levenberg_marquardt.h"
+
 namespace balins {
 
 // The causal pose at IMU rate: the INS mechanization from the newest
@@ -43,6 +45,16 @@ struct CalibrationEstimate {
   bool time_delay_free = false;
 };
 
+// The first keyframe's bias prior: its mean is the static initialization's
+// estimate (gyro bias, accelerometer bias along gravity), its std per axis
+// the resolved PriorOptions (estimator_options.h initialBiasStds).
+struct BiasPrior {
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero();  // rad/s
+  Eigen::Vector3d ba = Eigen::Vector3d::Zero();  // m/s^2
+  double gyro_std = 0.0;                         // rad/s
+  double accel_std = 0.0;                        // m/s^2
+};
+
 // Something the user should know about; never silent.
 enum class EventKind {
   kInitialized,        // static initialization finished
@@ -74,6 +86,11 @@ struct KeyframeTiming {
   double total = 0.0;           // the whole keyframe step (also frame preprocessing)
   int first_iterations = 0;
   int second_iterations = 0;
+  // How each LM step ended (kNotRun: no solve, or the step was skipped);
+  // a window converged when its last step ended on a tolerance.
+  TerminationReason first_termination = TerminationReason::kNotRun;
+  TerminationReason second_termination = TerminationReason::kNotRun;
+  int held_calibration_directions = 0;  // of the free extrinsic and t_d, held as unobserved in this solve (0..7)
   int lidar_factors = 0;        // after culling
   int culled_factors = 0;
 };
@@ -85,6 +102,9 @@ struct EstimatorStatistics {
   int frames_processed = 0;
   int frames_dropped = 0;
   int keyframes = 0;
+  int solved_windows = 0;               // window solves (every keyframe after the first)
+  int converged_windows = 0;            // ... whose last LM step ended on a tolerance, before its iteration cap
+  int first_step_converged_windows = 0; // ... whose first step did (before the outlier culling)
   int degenerate_windows = 0;
   int few_constraint_windows = 0;
   int rejected_solves = 0;

@@ -1,10 +1,12 @@
 #include "core/sliding_window.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <utility>
 
+#include "core/calibration_observability.h"
 #include "core/calibration_random_walk.h"
 #include "core/prior_factors.h"
 #include "imu/gravity.h"
@@ -44,7 +46,8 @@ SlidingWindow::SlidingWindow(const EstimatorOptions& options)
   Vector6d stds;
   stds << Eigen::Vector3d::Constant(c.extrinsic_prior_position_std),
       Eigen::Vector3d::Constant(c.extrinsic_prior_rotation_std_deg * kDegToRad);
-  problem_.addFactor(std::make_shared<PosePriorFactor>(c.p_b_r, c.q_b_r.normalized(), stds), {extrinsic_.get()});
+  extrinsic_prior_id_ =
+      problem_.addFactor(std::make_shared<PosePriorFactor>(c.p_b_r, c.q_b_r.normalized(), stds), {extrinsic_.get()});
 }
 
 Eigen::Isometry3d SlidingWindow::T_b_r() const { return poseOf(*extrinsic_); }
@@ -84,12 +87,11 @@ void SlidingWindow::addInitialPriors(const WindowKeyframe& k, const NavState& s)
   Vector6d pose_std;
   pose_std << Eigen::Vector3d::Constant(p.position_std), Eigen::Vector3d::Constant(p.attitude_std_deg * kDegToRad);
   problem_.addFactor(std::make_shared<PosePriorFactor>(s.p_w_b, s.q_w_b, pose_std), {k.pose.get()});
-  const double bg_std = p.gyro_bias_std > 0.0 ? p.gyro_bias_std : noise_.gyro_bias_std;
-  const double ba_std = p.accel_bias_std > 0.0 ? p.accel_bias_std : noise_.accel_bias_std;
+  const BiasStds bias = initialBiasStds(options_);
   Eigen::Matrix<double, 9, 1> x0, stds;
   x0 << s.v_w, s.bg, s.ba;
-  stds << Eigen::Vector3d::Constant(p.velocity_std), Eigen::Vector3d::Constant(std::max(bg_std, 1e-9)),
-      Eigen::Vector3d::Constant(std::max(ba_std, 1e-9));
+  stds << Eigen::Vector3d::Constant(p.velocity_std), Eigen::Vector3d::Constant(bias.gyro),
+      Eigen::Vector3d::Constant(bias.accel);
   problem_.addFactor(std::make_shared<EuclideanPriorFactor>(x0, stds, 0, 9, "speedbias_prior"), {k.speedbias.get()});
 }
 
@@ -105,7 +107,8 @@ void SlidingWindow::addImuFactor(WindowKeyframe& k, const std::vector<ImuSample>
   k.preintegration = std::make_unique<Preintegrator>(po, ps.bg, ps.ba, imu.front());
   for (std::size_t i = 1; i < imu.size(); ++i) k.preintegration->addSample(imu[i]);
   k.imu_factor = std::make_shared<ImuPreintegrationFactor>(k.preintegration->result(), gravity_w_, earth_rate_w_);
-  problem_.addFactor(k.imu_factor, {prev.pose.get(), prev.speedbias.get(), k.pose.get(), k.speedbias.get()});
+  k.imu_factor_id =
+      problem_.addFactor(k.imu_factor, {prev.pose.get(), prev.speedbias.get(), k.pose.get(), k.speedbias.get()});
 }
 
 // Soft bounds on the newest keyframe's biases (FF-LINS): moved to each new keyframe.
@@ -137,9 +140,12 @@ void SlidingWindow::reintegrateIfNeeded() {
 
 // ---------------------------------------------------------------- LiDAR factors
 
-void SlidingWindow::setLidarFactors(std::vector<LidarConstraint> constraints) {
+void SlidingWindow::setLidarFactors(LidarConstraints constraints) {
   clearLidarFactors();
-  for (LidarConstraint& c : constraints) {
+  planes_ = std::move(constraints.planes);
+  for (const auto& plane : planes_) problem_.addParameterBlock(plane);
+  for (LidarConstraint& c : constraints.factors) {
+    lidar_factor_refs_.push_back({c.plane, c.plane >= 0 && c.newest_block >= 0});
     lidar_factor_ids_.push_back(problem_.addFactor(std::move(c.factor), std::move(c.blocks), huber_));
   }
 }
@@ -150,22 +156,74 @@ void SlidingWindow::clearLidarFactors() {
     if (problem_.hasFactor(id)) present.push_back(id);
   }
   if (!present.empty()) problem_.removeFactors(present);
+  for (const auto& plane : planes_) {
+    if (problem_.hasParameterBlock(plane.get())) problem_.removeParameterBlock(plane.get());
+  }
+  planes_.clear();
   lidar_factor_ids_.clear();
+  lidar_factor_refs_.clear();
 }
 
 int SlidingWindow::cullLidarFactors(double chi2) {
+  const std::size_t before = lidar_factor_ids_.size();
   std::vector<FactorId> keep, drop;
-  for (FactorId id : lidar_factor_ids_) {
+  std::vector<LidarFactorRef> keep_refs;
+  std::vector<int> points(planes_.size(), 0);
+  std::vector<bool> has_newest(planes_.size(), false);
+  for (std::size_t i = 0; i < lidar_factor_ids_.size(); ++i) {
     double r2 = std::numeric_limits<double>::infinity();
     try {
-      r2 = problem_.squaredResidualNorm(id);
+      r2 = problem_.squaredResidualNorm(lidar_factor_ids_[i]);
     } catch (const std::runtime_error&) {
     }
-    (r2 > chi2 ? drop : keep).push_back(id);
+    if (r2 > chi2) {
+      drop.push_back(lidar_factor_ids_[i]);
+      continue;
+    }
+    keep.push_back(lidar_factor_ids_[i]);
+    keep_refs.push_back(lidar_factor_refs_[i]);
+    const LidarFactorRef& ref = lidar_factor_refs_[i];
+    if (ref.plane < 0) continue;
+    ++points[ref.plane];
+    has_newest[ref.plane] = has_newest[ref.plane] || ref.newest;
   }
   if (!drop.empty()) problem_.removeFactors(drop);
-  lidar_factor_ids_ = keep;
-  return static_cast<int>(drop.size());
+  lidar_factor_ids_ = std::move(keep);
+  lidar_factor_refs_ = std::move(keep_refs);
+  std::vector<bool> remove(planes_.size(), false);
+  for (std::size_t p = 0; p < planes_.size(); ++p) {
+    remove[p] = !has_newest[p] || points[p] < options_.same_plane.min_points;
+  }
+  removePlanes(remove);
+  return static_cast<int>(before - lidar_factor_ids_.size());
+}
+
+// Removes the flagged planes with their factors from the problem and from
+// the bookkeeping (the others keep their order and are renumbered).
+void SlidingWindow::removePlanes(const std::vector<bool>& remove) {
+  if (std::find(remove.begin(), remove.end(), true) == remove.end()) return;
+  std::vector<int> new_index(planes_.size(), -1);
+  std::vector<std::shared_ptr<ParameterBlock>> kept_planes;
+  for (std::size_t p = 0; p < planes_.size(); ++p) {
+    if (remove[p]) {
+      if (problem_.hasParameterBlock(planes_[p].get())) problem_.removeParameterBlock(planes_[p].get());
+    } else {
+      new_index[p] = static_cast<int>(kept_planes.size());
+      kept_planes.push_back(planes_[p]);
+    }
+  }
+  std::vector<FactorId> ids;
+  std::vector<LidarFactorRef> refs;
+  for (std::size_t i = 0; i < lidar_factor_ids_.size(); ++i) {
+    LidarFactorRef ref = lidar_factor_refs_[i];
+    if (ref.plane >= 0 && remove[ref.plane]) continue;  // removed with its plane
+    if (ref.plane >= 0) ref.plane = new_index[ref.plane];
+    ids.push_back(lidar_factor_ids_[i]);
+    refs.push_back(ref);
+  }
+  planes_ = std::move(kept_planes);
+  lidar_factor_ids_ = std::move(ids);
+  lidar_factor_refs_ = std::move(refs);
 }
 
 void SlidingWindow::updateCalibrationGating() {
@@ -175,6 +233,56 @@ void SlidingWindow::updateCalibrationGating() {
   extrinsic_->setFixed(!(c.estimate_extrinsic && allowed && have_lidar));
   const double speed = Eigen::Map<const Eigen::Vector3d>(newest().speedbias->values()).norm();
   time_delay_->setFixed(!(c.estimate_time_delay && allowed && have_lidar && speed >= c.td_min_speed));
+}
+
+// ---------------------------------------------------------------- observability
+
+int SlidingWindow::holdUnobservedCalibration() {
+  releaseCalibrationHold();
+  const CalibrationOptions& c = options_.calibration;
+  std::vector<ParameterBlock*> free_blocks;
+  std::vector<double> stds;
+  if (!extrinsic_->isFixed()) {
+    free_blocks.push_back(extrinsic_.get());
+    stds.insert(stds.end(), 3, c.extrinsic_prior_position_std);
+    stds.insert(stds.end(), 3, c.extrinsic_prior_rotation_std_deg * kDegToRad);
+  }
+  if (!time_delay_->isFixed()) {
+    free_blocks.push_back(time_delay_.get());
+    stds.push_back(c.time_delay_guess_std);
+  }
+  if (free_blocks.empty() || lidar_factor_ids_.empty() || !(c.min_information_ratio > 0.0)) return 0;
+  std::vector<FactorId> measurements = lidar_factor_ids_;
+  for (const WindowKeyframe& k : keyframes_) {
+    if (k.imu_factor) measurements.push_back(k.imu_factor_id);
+  }
+  const std::vector<const ParameterBlock*> targets(free_blocks.begin(), free_blocks.end());
+  CalibrationEvidence evidence;
+  if (!calibrationEvidence(problem_, measurements, targets, &evidence)) return 0;
+  const Eigen::MatrixXd rows =
+      heldDirectionRows(evidence, Eigen::Map<const Eigen::VectorXd>(stds.data(), static_cast<Eigen::Index>(stds.size())),
+                        {c.min_information_ratio, c.correction_chi2});
+  if (rows.rows() == 0) return 0;
+  // r = (rows (x [-] x_now)) / 1e-4: held to 1e-4 guess sigmas (10 um,
+  // 1e-4 deg, 1 us at the defaults), far below anything the solve could
+  // move them by.
+  constexpr double kHoldWeight = 1e4;
+  Eigen::VectorXd x_now(extrinsic_->ambientSize() + time_delay_->ambientSize());
+  int n = 0;
+  for (const ParameterBlock* b : free_blocks) {
+    x_now.segment(n, b->ambientSize()) = b->vector();
+    n += b->ambientSize();
+  }
+  auto hold = std::make_shared<MarginalizationPrior>(targets, x_now.head(n), Eigen::MatrixXd(kHoldWeight * rows),
+                                                     Eigen::VectorXd::Zero(rows.rows()), 0.0);
+  calibration_hold_id_ = problem_.addFactor(std::move(hold), free_blocks);
+  has_calibration_hold_ = true;
+  return static_cast<int>(rows.rows());
+}
+
+void SlidingWindow::releaseCalibrationHold() {
+  if (has_calibration_hold_ && problem_.hasFactor(calibration_hold_id_)) problem_.removeFactor(calibration_hold_id_);
+  has_calibration_hold_ = false;
 }
 
 // ---------------------------------------------------------------- snapshots
@@ -243,7 +351,34 @@ void SlidingWindow::applyCalibrationRandomWalk(const MarginalizationResult& r, d
 
 KeyframeEstimate SlidingWindow::marginalizeOldest() {
   WindowKeyframe& oldest = keyframes_.front();
-  const MarginalizationResult r = marginalize(problem_, {oldest.pose.get(), oldest.speedbias.get()});
+  // The plane landmarks that see the oldest keyframe go with it (a kept
+  // plane would stay in the prior while the window re-associates every
+  // keyframe anew). The next solves measure the same planes again through
+  // the kept keyframes' points, so with subtract_remeasured_planes only
+  // what the oldest keyframe's points add enters the prior: the
+  // information of the planes' other points is subtracted (FF-LINS's star
+  // of point-to-plane factors has the same property: a factor between the
+  // oldest and the newest keyframe is never made again). A thickness
+  // factor's cluster cannot be split, and goes into the prior whole.
+  std::vector<ParameterBlock*> drop{oldest.pose.get(), oldest.speedbias.get()};
+  std::vector<bool> marginalized_planes(planes_.size(), false);
+  for (std::size_t i = 0; i < lidar_factor_ids_.size(); ++i) {
+    const int p = lidar_factor_refs_[i].plane;
+    if (p < 0 || marginalized_planes[p] || !problem_.hasFactor(lidar_factor_ids_[i])) continue;
+    if (problem_.factor(lidar_factor_ids_[i]).blocks[0] != oldest.pose.get()) continue;
+    marginalized_planes[p] = true;
+    drop.push_back(planes_[p].get());
+  }
+  MarginalizationOptions mo;
+  if (options_.optimization.subtract_remeasured_planes) {
+    for (std::size_t i = 0; i < lidar_factor_ids_.size(); ++i) {
+      const int p = lidar_factor_refs_[i].plane;
+      if (p < 0 || !marginalized_planes[p] || !problem_.hasFactor(lidar_factor_ids_[i])) continue;
+      if (problem_.factor(lidar_factor_ids_[i]).blocks[0] != oldest.pose.get()) mo.remeasured.push_back(lidar_factor_ids_[i]);
+    }
+  }
+  const MarginalizationResult r = marginalize(problem_, drop, mo);
+  removePlanes(marginalized_planes);
   if (r.prior) applyCalibrationRandomWalk(r, keyframes_[1].t - oldest.t);
   if (options_.optimization.first_estimate_jacobians) {
     // basalt: every block the prior touches is differentiated at its first
@@ -259,10 +394,14 @@ KeyframeEstimate SlidingWindow::marginalizeOldest() {
   keyframes_.front().preintegration.reset();
   keyframes_.front().imu_factor.reset();
   std::vector<FactorId> still;
-  for (FactorId id : lidar_factor_ids_) {
-    if (problem_.hasFactor(id)) still.push_back(id);
+  std::vector<LidarFactorRef> still_refs;
+  for (std::size_t i = 0; i < lidar_factor_ids_.size(); ++i) {
+    if (!problem_.hasFactor(lidar_factor_ids_[i])) continue;
+    still.push_back(lidar_factor_ids_[i]);
+    still_refs.push_back(lidar_factor_refs_[i]);
   }
-  lidar_factor_ids_ = still;
+  lidar_factor_ids_ = std::move(still);
+  lidar_factor_refs_ = std::move(still_refs);
   return estimate;
 }
 

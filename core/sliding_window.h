@@ -53,6 +53,7 @@ struct WindowKeyframe {
   // Preintegration from the previous keyframe to this one (null for the oldest).
   std::unique_ptr<Preintegrator> preintegration;
   std::shared_ptr<ImuPreintegrationFactor> imu_factor;
+  FactorId imu_factor_id = 0;
 
   Eigen::Isometry3d T_w_b() const;
   NavState state() const;
@@ -90,19 +91,33 @@ class SlidingWindow {
   void resetTimeDelay() { time_delay_->values()[0] = 0.0; }
   CalibrationEstimate calibration(double t) const;
 
-  // ---- the LiDAR factors of the current solve
+  // ---- the LiDAR factors of the current solve (and their plane landmarks)
   // Replaces them (robust loss: Huber on the whitened residual).
-  void setLidarFactors(std::vector<LidarConstraint> constraints);
+  void setLidarFactors(LidarConstraints constraints);
   void clearLidarFactors();
   int numLidarFactors() const { return static_cast<int>(lidar_factor_ids_.size()); }
+  int numPlaneLandmarks() const { return static_cast<int>(planes_.size()); }
   // Removes every LiDAR factor whose whitened |r|^2 exceeds chi2 (or that
-  // cannot be evaluated); returns how many.
+  // cannot be evaluated), and every plane landmark left without its newest
+  // keyframe's point or with fewer than same_plane.min_points points (with
+  // its factors: the paper's rule for a same-plane measurement). Returns how
+  // many factors went.
   int cullLidarFactors(double chi2);
 
   // Calibration gating (CalibrationOptions): the extrinsic and t_d are free
   // only when estimated at all, the window is full (hold_until_window_full)
   // and LiDAR factors exist; t_d also needs the newest speed >= td_min_speed.
   void updateCalibrationGating();
+
+  // Holds, for one solve, the directions of the free calibration blocks
+  // (extrinsic, t_d) that the window's data do not observe better than the
+  // guess is known (CalibrationOptions::min_information_ratio,
+  // core/calibration_observability.h): a linear prior of negligible std
+  // about the current value along them. Returns how many are held (0 when
+  // both are fixed, the test is off, or all are observed).
+  int holdUnobservedCalibration();
+  // Removes that hold (before marginalization: it is no evidence).
+  void releaseCalibrationHold();
 
   // Re-integrates the preintegrations whose bias linearization moved by more
   // than reintegration_sigma bias stds, while the window is not yet full.
@@ -130,9 +145,21 @@ class SlidingWindow {
   Problem problem_;
   std::shared_ptr<ParameterBlock> extrinsic_, time_delay_;
   std::shared_ptr<const LossFunction> huber_;
+  // The LiDAR factors in insertion order; for plane-landmark factors the
+  // index of their plane in planes_ and whether they are the newest point.
+  struct LidarFactorRef {
+    int plane = -1;
+    bool newest = false;
+  };
   std::vector<FactorId> lidar_factor_ids_;
+  std::vector<LidarFactorRef> lidar_factor_refs_;
+  std::vector<std::shared_ptr<ParameterBlock>> planes_;
+  void removePlanes(const std::vector<bool>& remove);
   FactorId bias_bound_id_ = 0;
   bool has_bias_bound_ = false;
+  FactorId extrinsic_prior_id_ = 0;
+  FactorId calibration_hold_id_ = 0;
+  bool has_calibration_hold_ = false;
 };
 
 }  // namespace balins

@@ -34,6 +34,9 @@ SolverOptions windowSolverOptions(const EstimatorOptions& o) {
   SolverOptions so;
   so.num_threads = o.optimization.num_threads;
   so.pool = o.association.pool;
+  so.function_tolerance = 1e-6;
+  so.function_tolerance_absolute = o.optimization.min_cost_change;
+  so.exact_robust_curvature_below = o.optimization.exact_robust_curvature_below;
   so.linear_solver = LinearSolverType::kDense;
   return so;
 }
@@ -54,12 +57,17 @@ WindowSolveOutcome WindowSolver::solve(SlidingWindow& window) {
   const OptimizationOptions& o = options_.optimization;
   window.reintegrateIfNeeded();
   window.clearLidarFactors();
-  timed(&outcome.association, [&] { window.setLidarFactors(associate(window, &outcome)); });
-  window.updateCalibrationGating();
+  timed(&outcome.association, [&] {
+    window.setLidarFactors(associate(window, &outcome));
+    window.updateCalibrationGating();
+    outcome.held_calibration_directions = window.holdUnobservedCalibration();
+  });
 
   const WindowSnapshot before = window.snapshot();
   const Eigen::Isometry3d T_prior = window.newest().T_w_b();
-  bool failed = timed(&outcome.first_solve, [&] { return !runSolver(window, o.first_iterations, &outcome.first_iterations); });
+  bool failed = timed(&outcome.first_solve, [&] {
+    return !runSolver(window, o.first_iterations, &outcome.first_iterations, &outcome.first_termination);
+  });
   if (o.cull_outliers && !failed) {
     timed(&outcome.outlier_culling, [&] {
       outcome.culled_factors = window.cullLidarFactors(o.outlier_chi2);
@@ -67,10 +75,12 @@ WindowSolveOutcome WindowSolver::solve(SlidingWindow& window) {
     });
   }
   if (!failed) {
-    failed = timed(&outcome.second_solve,
-                   [&] { return !runSolver(window, o.second_iterations, &outcome.second_iterations); });
+    failed = timed(&outcome.second_solve, [&] {
+      return !runSolver(window, o.second_iterations, &outcome.second_iterations, &outcome.second_termination);
+    });
   }
   outcome.lidar_factors = window.numLidarFactors();
+  window.releaseCalibrationHold();
 
   const std::string why = divergenceReason(window, failed, T_prior);
   if (!why.empty()) {
@@ -89,22 +99,22 @@ WindowSolveOutcome WindowSolver::solve(SlidingWindow& window) {
 // The LiDAR constraints of the star around the newest keyframe, or none when
 // they are too few; a degenerate newest pose is reported (its weak direction
 // then rests on the IMU).
-std::vector<LidarConstraint> WindowSolver::associate(SlidingWindow& window, WindowSolveOutcome* outcome) const {
+LidarConstraints WindowSolver::associate(SlidingWindow& window, WindowSolveOutcome* outcome) const {
   const WindowKeyframe& newest = window.newest();
   std::vector<ConstraintKeyframe> keyframes;
   for (const WindowKeyframe& k : window.keyframes()) {
     keyframes.push_back(ConstraintKeyframe{k.id, &k == &newest ? nullptr : k.map.get(), k.pose.get(), k.motion});
   }
   LidarConstraintStats stats;
-  std::vector<LidarConstraint> constraints = buildLidarConstraints(
+  LidarConstraints constraints = buildLidarConstraints(
       keyframes, newest.query_points, window.extrinsic(), window.timeDelay(), options_, &stats);
   const FailureOptions& f = options_.failure;
-  if (static_cast<int>(constraints.size()) < f.min_lidar_constraints) {
+  if (constraints.numMeasurements() < f.min_lidar_constraints) {
     outcome->events.push_back({EventKind::kFewConstraints, newest.t,
-                               keyframeLabel(newest) + std::to_string(constraints.size()) +
+                               keyframeLabel(newest) + std::to_string(constraints.numMeasurements()) +
                                    " LiDAR constraints (< " + std::to_string(f.min_lidar_constraints) +
                                    "): solved on IMU and priors; " + stats.f2f.summary()});
-    constraints.clear();
+    constraints = LidarConstraints();
   } else if (f.degeneracy_eigen_ratio > 0.0) {
     const Eigen::Vector2d ratios = degeneracyRatios(newestPoseInformation(constraints));
     if (ratios.minCoeff() < f.degeneracy_eigen_ratio) {
@@ -117,11 +127,13 @@ std::vector<LidarConstraint> WindowSolver::associate(SlidingWindow& window, Wind
   return constraints;
 }
 
-bool WindowSolver::runSolver(SlidingWindow& window, int iterations, int* iterations_done) {
+bool WindowSolver::runSolver(SlidingWindow& window, int iterations, int* iterations_done,
+                             TerminationReason* termination) {
   if (iterations <= 0) return true;
   solver_.mutableOptions().max_iterations = iterations;
   const SolverSummary summary = solver_.solve(window.problem());
   *iterations_done = summary.iterations;
+  *termination = summary.termination;
   return summary.termination != TerminationReason::kInitialCostFailed;
 }
 

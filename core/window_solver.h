@@ -27,9 +27,12 @@ struct WindowSolveOutcome {
   double second_solve = 0.0;
   int first_iterations = 0;
   int second_iterations = 0;
+  TerminationReason first_termination = TerminationReason::kNotRun;
+  TerminationReason second_termination = TerminationReason::kNotRun;
   int lidar_factors = 0;   // after culling (0 after a rejected solve)
   int culled_factors = 0;
   bool rejected = false;   // diverged: the window was restored to its values before the solve
+  int held_calibration_directions = 0;  // directions of the free calibration held as unobserved (0..7)
   // kFewConstraints, kDegenerate, kSolveRejected, kTimeDelayReset, in the
   // order they happened, stamped with the newest keyframe's time.
   std::vector<EstimatorEvent> events;
@@ -43,10 +46,10 @@ class WindowSolver {
   WindowSolveOutcome solve(SlidingWindow& window);
 
  private:
-  std::vector<LidarConstraint> associate(SlidingWindow& window, WindowSolveOutcome* outcome) const;
+  LidarConstraints associate(SlidingWindow& window, WindowSolveOutcome* outcome) const;
   // One LM step of `iterations` (0: none); false when a factor could not be
   // evaluated at the start values.
-  bool runSolver(SlidingWindow& window, int iterations, int* iterations_done);
+  bool runSolver(SlidingWindow& window, int iterations, int* iterations_done, TerminationReason* termination);
   // Why the solve must be rejected ("" if it is fine).
   std::string divergenceReason(SlidingWindow& window, bool failed, const Eigen::Isometry3d& T_prior) const;
   void resetTimeDelayIfNeeded(SlidingWindow& window, WindowSolveOutcome* outcome) const;

@@ -188,6 +188,7 @@ void StaticInitializer::finish(std::size_t end_sample) {
   r.state.q_w_b = attitudeFromGravity(accel_mean);
   // The gyro also measures the earth rate (if modelled): remove R^T omega_ie.
   r.state.bg = gyro_mean - r.state.q_w_b.conjugate() * options_.earth_rate_w;
+  if (options_.accel_bias_along_gravity) r.state.ba = (accel_mean.norm() - options_.gravity) * accel_mean.normalized();
   r.sample_at_state = samples_[end_sample - 1];
   r.samples_after.assign(samples_.begin() + static_cast<std::ptrdiff_t>(end_sample), samples_.end());
   status_ = StaticInitStatus::kInitialized;

@@ -1,6 +1,10 @@
 // Static initialization from a still period (paper III, FF-LINS defaults):
 // gyroscope bias = mean gyro, roll and pitch from the mean specific force,
-// yaw zero, velocity zero, position zero.
+// yaw zero, velocity zero, position zero; and (balins) the accelerometer
+// bias along gravity, |mean f| - g along mean f: of the accelerometer bias
+// only that component shows while still (the horizontal ones are
+// indistinguishable from tilt and start at 0). It also absorbs an error of
+// the configured g, which is what the estimator's gravity model then needs.
 //
 // Stillness is decided per window of `window` seconds (FF-LINS: 1 s):
 //  - every gyro axis std < gyro_std_max (0.01 rad/s) and the accel std
@@ -56,6 +60,7 @@ struct StaticInitOptions {
   double accel_norm_tolerance = 0.3;    // m/s^2, allowed ||mean f| - g|
   double gyro_mean_change_max = 0.002;  // rad/s between consecutive still windows
   double accel_mean_change_max = 0.05;  // m/s^2 between consecutive still windows
+  bool accel_bias_along_gravity = true; // estimate the bias component along gravity (else ba = 0, FF-LINS)
   bool wait_for_motion = true;          // complete at the first moving window (FF-LINS)
   double max_wait = std::numeric_limits<double>::infinity();  // s of data before ImuInitError
   double gravity = 9.80665;             // m/s^2 (see gravityMagnitude())
@@ -65,7 +70,7 @@ struct StaticInitOptions {
 };
 
 struct StaticInitResult {
-  NavState state;                    // at t = still_end: p = 0, v = 0, yaw 0, bg, ba = 0
+  NavState state;                    // at t = still_end: p = 0, v = 0, yaw 0, bg, ba along gravity
   ImuSample sample_at_state;         // the sample at state.t (to start InsMechanization)
   std::vector<ImuSample> samples_after;  // the samples after state.t already received
   double still_begin = 0.0;          // s, the still period used for the estimate

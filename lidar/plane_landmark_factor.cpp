@@ -10,22 +10,23 @@
 
 namespace balins {
 
-// Jacobians of r = (n^T p^w + d) / sigma, right perturbations:
+// Jacobians of r = (n^T (p^w - a) + d_a) / sigma, right perturbations:
 //   states: d r / d x = n^T (d p^w / d x) / sigma with d p^w / d x of
 //     world_point.h (pose [I, -R [E u]x], extrinsic [R', -R' R_b_r [p^r]x],
 //     t_d R' [omega]x u + v);
 //   plane:  n' = Exp_n(B(n) dtheta) moves n by B(n) dtheta to first order
-//     (plane_manifold.h), d' = d + dd:  d r / d dtheta = p^wT B(n) / sigma,
+//     (plane_manifold.h), d_a' = d_a + dd:  d r / d dtheta = (p^w - a)^T B(n) / sigma,
 //     d r / d dd = 1 / sigma.
 
-PlaneLandmarkFactor::PlaneLandmarkFactor(const Eigen::Vector3d& p_r, const KeyframeMotion& motion, double sigma)
-    : Factor(1, {6, 6, 1, 3}), p_r_(p_r), motion_(motion), sigma_(sigma) {
+PlaneLandmarkFactor::PlaneLandmarkFactor(const Eigen::Vector3d& p_r, const KeyframeMotion& motion, double sigma,
+                                         const Eigen::Vector3d& anchor_w)
+    : Factor(1, {6, 6, 1, 3}), p_r_(p_r), motion_(motion), sigma_(sigma), anchor_w_(anchor_w) {
   if (!(sigma_ > 0.0) || !std::isfinite(sigma_)) {
     throw std::invalid_argument("PlaneLandmarkFactor: sigma must be finite and > 0 m, got " + std::to_string(sigma_));
   }
-  if (!p_r_.allFinite() || !motion_.v_w.allFinite() || !motion_.omega_b.allFinite() ||
+  if (!p_r_.allFinite() || !anchor_w_.allFinite() || !motion_.v_w.allFinite() || !motion_.omega_b.allFinite() ||
       !std::isfinite(motion_.t_d_ref)) {
-    throw std::invalid_argument("PlaneLandmarkFactor: non-finite point or keyframe motion");
+    throw std::invalid_argument("PlaneLandmarkFactor: non-finite point, anchor or keyframe motion");
   }
 }
 
@@ -34,10 +35,10 @@ bool PlaneLandmarkFactor::evaluate(const double* const* parameters, double* resi
   const Eigen::Matrix3d R_br = poseRotation(parameters[1]).normalized().toRotationMatrix();
   const DelayedPose moved = delayPose(R_wb, posePosition(parameters[0]), motion_, parameters[2][0]);
   const Eigen::Vector3d u = R_br * p_r_ + posePosition(parameters[1]);
-  const Eigen::Vector3d p_w = moved.apply(u);
+  const Eigen::Vector3d q_w = moved.apply(u) - anchor_w_;  // p^w - a
   const Plane plane = planeFromValues(parameters[3]);
   const double inv_sigma = 1.0 / sigma_;
-  residuals[0] = plane.distance(p_w) * inv_sigma;
+  residuals[0] = plane.distance(q_w) * inv_sigma;
   if (!std::isfinite(residuals[0])) return false;
   if (!jacobians) return true;
 
@@ -51,7 +52,7 @@ bool PlaneLandmarkFactor::evaluate(const double* const* parameters, double* resi
   }
   if (jacobians[3]) {
     Eigen::Map<RowMajorMatrix<1, 3>> J(jacobians[3]);
-    J.leftCols<2>() = p_w.transpose() * planeTangentBasis(plane.n) * inv_sigma;
+    J.leftCols<2>() = q_w.transpose() * planeTangentBasis(plane.n) * inv_sigma;
     J(2) = inv_sigma;
   }
   return true;
@@ -84,11 +85,14 @@ PlaneLandmarkCluster buildPlaneLandmark(const SamePlaneMeasurement& measurement,
   cluster.status = fit.status;
   if (!fit.ok()) return cluster;
   cluster.plane_w = fit.plane;
+  for (const Eigen::Vector3d& p : points_w) cluster.anchor_w += p;
+  cluster.anchor_w /= static_cast<double>(n);
   cluster.thickness = fit.thickness;
   cluster.sigma = sigma;
   cluster.factors.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    cluster.factors.push_back(std::make_shared<PlaneLandmarkFactor>(measurement.points[i].p_r, motions[i], sigma));
+    cluster.factors.push_back(
+        std::make_shared<PlaneLandmarkFactor>(measurement.points[i].p_r, motions[i], sigma, cluster.anchor_w));
   }
   return cluster;
 }

@@ -7,14 +7,23 @@
 //     0  IMU pose of the point's keyframe [p_w_b, q_w_b]  PoseManifold, tangent [dp, dphi]
 //     1  extrinsic [p_b_r, q_b_r]                          PoseManifold, tangent [dp_br, dphi_rb]
 //     2  time delay t_d (s)                                scalar
-//     3  the cluster's plane [n, d] in w                   PlaneManifold (plane_manifold.h), tangent
+//     3  the cluster's plane [n, d_a] in w                 PlaneManifold (plane_manifold.h), tangent
 //                                                          [dtheta_1, dtheta_2, dd]; flagged eliminated
-//   residual (1): r_i = (n^T p^w_i + d) / sigma           (eq. 5, whitened)
+//   residual (1): r_i = (n^T (p^w_i - a) + d_a) / sigma   (eq. 5, whitened)
 //     p^w_i = R'_i (R_b_r p^ri + p_b_r) + p'_i             (eq. 8, t_d-moved pose: keyframe_motion.h)
 //   sigma: the points' noise along the normal (m), sigmaEpsFromNeighbourhoods()
 //     in same_plane_association.h (eq. 14's data), the same for every point
 //     of a cluster.
 // Jacobians (right perturbations; derivation in plane_landmark_factor.cpp).
+// The plane's offset d_a is taken at an anchor a, a fixed point of the
+// factor (the cluster's centroid when it is built), not at the world origin
+// (d = d_a - n^T a). Why: a cluster spans a few decimetres and lies tens of
+// metres from the origin; about the origin a tilt dtheta moves the plane at
+// the points by |p| dtheta to first order and (n^T p) |dtheta|^2 / 2 to
+// second, so the tilt and the offset are nearly collinear and the step that
+// tilts a plane about its points is far from linear: LM then converges
+// slowly (measured on an exact window: 88 iterations instead of ~10). About
+// its centroid the second-order term is n^T (p - a) |dtheta|^2 / 2 ~ 0.
 //
 // Why: sum_i r_i^2 minimized over the plane is N Gamma / sigma^2 (Gamma of
 // the total-least-squares fit, eq. 6): the maximum-likelihood cost of
@@ -27,7 +36,7 @@
 //   PlaneLandmarkCluster c = buildPlaneLandmark(m, motions, pose_values, extrinsic->values(),
 //                                                t_d->values()[0], sigmaEpsFromNeighbourhoods(m, K, options));
 //   if (!c.ok()) skip the measurement (degenerate fit at the current states);
-//   auto plane = makePlaneBlock(c.plane_w);         // eliminated (Schur)
+//   auto plane = makePlaneBlock(c.blockValue());    // eliminated (Schur)
 //   problem.addParameterBlock(plane);
 //   for i: problem.addFactor(c.factors[i], {pose of m.points[i].keyframe, extrinsic, t_d, plane.get()}, huber);
 // Each factor touches one eliminated block (its plane), as the Schur
@@ -53,26 +62,34 @@ class PlaneLandmarkFactor final : public Factor {
   // p_r: the point in its keyframe's LiDAR frame; motion: that keyframe's
   // frozen velocity / angular rate / t_d_ref; sigma > 0 (m). Throws
   // std::invalid_argument on non-finite input or sigma <= 0.
-  PlaneLandmarkFactor(const Eigen::Vector3d& p_r, const KeyframeMotion& motion, double sigma);
+  // anchor_w: the point a (w) the plane block's offset refers to.
+  PlaneLandmarkFactor(const Eigen::Vector3d& p_r, const KeyframeMotion& motion, double sigma,
+                      const Eigen::Vector3d& anchor_w);
 
   bool evaluate(const double* const* parameters, double* residuals, double** jacobians) const override;
   std::string typeName() const override { return "lidar_plane_landmark_point"; }
 
   double sigma() const { return sigma_; }
   const Eigen::Vector3d& pointInLidar() const { return p_r_; }
+  const Eigen::Vector3d& anchor() const { return anchor_w_; }
 
  private:
   Eigen::Vector3d p_r_;
   KeyframeMotion motion_;
   double sigma_;
+  Eigen::Vector3d anchor_w_;
 };
 
 // A same-plane measurement as one plane landmark and its point factors.
 struct PlaneLandmarkCluster {
   PlaneFitStatus status = PlaneFitStatus::kTooFewPoints;
-  // Initial value of the plane block: the total-least-squares fit of the
-  // points in w at the given states (so the plane's gradient is zero there).
+  // The total-least-squares fit of the points in w at the given states (so
+  // the plane's gradient is zero there), n^T p + d = 0, and the anchor of its
+  // block (the points' centroid, on the plane).
   Plane plane_w;
+  Eigen::Vector3d anchor_w = Eigen::Vector3d::Zero();
+  // The plane block's initial value [n, d_a]: plane_w about anchor_w.
+  Plane blockValue() const { return Plane{plane_w.n, plane_w.d + plane_w.n.dot(anchor_w)}; }
   double thickness = 0.0;  // Gamma of that fit, m^2 (eq. 6)
   double sigma = 0.0;      // m, every factor's whitening
   // factors[i] is the point measurement.points[i]; its blocks are

@@ -75,7 +75,9 @@ enum class BaJacobian { kPaper, kWithPlaneTerms };
 const char* toString(BaJacobian jacobian);
 
 struct PlanePointBaOptions {
-  PlaneFitMethod fit = PlaneFitMethod::kAlgebraic;  // BA-LINS / FF-LINS fit
+  // The total-least-squares fit: the paper's Jacobian is then its exact
+  // gradient (above); kAlgebraic is the paper's IV.B fit (Table VI).
+  PlaneFitMethod fit = PlaneFitMethod::kTotalLeastSquares;
   BaJacobian jacobian = BaJacobian::kPaper;          // eqs. (11)-(13)
   PlaneFitOptions plane_fit;
   // Adds the projected second-order term r d2r to the solver's H (see

@@ -77,19 +77,29 @@ double adaptiveCovariance(const std::vector<SamePlanePoint>& points, int newest_
   return count > 0 ? sum / count : 0.0;  // eq. (14), N - 1 = count
 }
 
-double sigmaEpsFromNeighbourhoods(const SamePlaneMeasurement& measurement, int num_neighbors,
-                                  const SamePlaneOptions& options) {
+namespace {
+
+// sigma_eps from the thicknesses of points[0 .. size-2] (the last is the query point).
+double neighbourhoodSigma(const std::vector<SamePlanePoint>& points, int num_neighbors,
+                          const SamePlaneOptions& options) {
   if (num_neighbors <= 3) {
     throw std::invalid_argument("sigmaEpsFromNeighbourhoods: needs more than 3 neighbours per F2F fit, got " +
                                 std::to_string(num_neighbors));
   }
   if (options.covariance == CovarianceMode::kFixed) return options.sigma_eps;
   double sum = 0.0;
-  const std::size_t count = measurement.points.empty() ? 0 : measurement.points.size() - 1;  // not the query point
-  for (std::size_t i = 0; i < count; ++i) sum += measurement.points[i].plane_thickness;
+  const std::size_t count = points.empty() ? 0 : points.size() - 1;  // not the query point
+  for (std::size_t i = 0; i < count; ++i) sum += points[i].plane_thickness;
   const double mean_gamma = count > 0 ? sum / static_cast<double>(count) : 0.0;
   const double k = num_neighbors;
   return std::max(std::sqrt(k / (k - 3.0) * mean_gamma), options.min_sigma_eps);  // E[Gamma_K] = (K-3)/K sigma^2
+}
+
+}  // namespace
+
+double sigmaEpsFromNeighbourhoods(const SamePlaneMeasurement& measurement, int num_neighbors,
+                                  const SamePlaneOptions& options) {
+  return neighbourhoodSigma(measurement.points, num_neighbors, options);
 }
 
 namespace {
@@ -107,7 +117,8 @@ std::vector<SamePlaneMeasurement> associateSamePlanePoints(const F2FResult& f2f,
                                                            const std::vector<Eigen::Vector3d>& query_points_r,
                                                            int newest_id, const Eigen::Isometry3d& T_w_rn,
                                                            const std::vector<F2FKeyframe>& keyframes,
-                                                           const SamePlaneOptions& options, SamePlaneStats* stats) {
+                                                           const SamePlaneOptions& options,
+                                                           const SamePlaneCulling& culling, SamePlaneStats* stats) {
   validate(options);
   if (f2f.query_begin.size() != query_points_r.size() + 1) {
     throw std::invalid_argument("associateSamePlanePoints: F2F result is for " +
@@ -179,15 +190,21 @@ std::vector<SamePlaneMeasurement> associateSamePlanePoints(const F2FResult& f2f,
     points.push_back({newest_id, query_points_r[qi], 0.0});
     points_w.push_back(T_w_rn * query_points_r[qi]);
 
-    // 3. covariance, and the culling bound from eq. (7).
-    const double culling_covariance = measurementCovariance(points, newest_id, options);
-    const double bound = options.outlier_sigmas * sigmaEpsFromCovariance(culling_covariance);
+    // 3. the culling bound: eq. (7) from the covariance (paper), or the
+    // points' noise (plane landmarks).
+    const int num_neighbors = f2f.associations[f2f.by_query[begin]].num_neighbors;
+    const double bound =
+        options.outlier_sigmas * (culling.landmark_rule ? neighbourhoodSigma(points, num_neighbors, options)
+                                                        : sigmaEpsFromCovariance(
+                                                              measurementCovariance(points, newest_id, options)));
 
-    // 4. fit, drop the worst point while it is beyond the bound.
+    // 4. fit, drop the worst point while it is beyond the bound; the fit and
+    // the candidates are every point, or (landmark rule) all but the query.
     PlaneFitResult fit;
     bool rejected = false;
     while (true) {
-      fit = fitPlane(points_w.data(), static_cast<int>(points_w.size()), options.fit, origin_w, options.plane_fit);
+      const std::size_t judged = culling.landmark_rule ? points_w.size() - 1 : points_w.size();
+      fit = fitPlane(points_w.data(), static_cast<int>(judged), culling.method, origin_w, culling.options);
       if (!fit.ok()) {
         ++s.degenerate_plane;
         rejected = true;
@@ -195,7 +212,7 @@ std::vector<SamePlaneMeasurement> associateSamePlanePoints(const F2FResult& f2f,
       }
       std::size_t worst = 0;
       double worst_distance = -1.0;
-      for (std::size_t i = 0; i < points_w.size(); ++i) {
+      for (std::size_t i = 0; i < judged; ++i) {
         const double e = std::abs(fit.plane.distance(points_w[i]));
         if (e > worst_distance) {
           worst_distance = e;

@@ -47,8 +47,6 @@ struct SamePlaneOptions {
   double min_sigma_eps = 1e-3;   // m, floor on the adaptive sigma_eps^w (noise-free data would give 0)
   double outlier_sigmas = 3.0;   // cull |eps| > 3 sigma_eps^w
   int min_points = 5;            // a valid measurement needs at least this many points (paper: 5)
-  PlaneFitMethod fit = PlaneFitMethod::kAlgebraic;  // fit used for culling; use the factor's fit
-  PlaneFitOptions plane_fit;
 };
 
 void validate(const SamePlaneOptions& options);
@@ -118,6 +116,26 @@ double sigmaEpsFromCovariance(double covariance);
 double sigmaEpsFromNeighbourhoods(const SamePlaneMeasurement& measurement, int num_neighbors,
                                   const SamePlaneOptions& options);
 
+// How step 4 culls: with the plane fit and the noise model of the residual
+// that will carry the measurement, so that the points culled are those its
+// residual would reject.
+struct SamePlaneCulling {
+  PlaneFitMethod method = PlaneFitMethod::kTotalLeastSquares;
+  PlaneFitOptions options;
+  // false, the paper's rule (thickness residuals, plane_point_ba_factor.h):
+  //   every point, the query point too, against outlier_sigmas x
+  //   sigma_eps^w of eq. (7) (which is ~0.63 of the points' noise for
+  //   5-point neighbourhoods, so 3 "sigmas" cut at ~1.9 sigma).
+  // true, the plane-landmark rule (plane_landmark_factor.h): the plane is
+  //   fitted to the older keyframes' points, whose states are estimates, and
+  //   only those are culled, against outlier_sigmas x the points' noise of
+  //   sigmaEpsFromNeighbourhoods (the residual's own sigma). The query point
+  //   is placed with the newest keyframe's predicted pose, off by the
+  //   prediction's error: the F2F gates have bounded it, and the solve's
+  //   culling judges it once the first step has corrected that pose.
+  bool landmark_rule = false;
+};
+
 // keyframes: the same list given to associateFrameToFrame (their T_w_r must be
 // the poses of eq. 8: T_w_b T_b_r; the neighbours are read from their maps);
 // newest_id / T_w_rn: the newest keyframe. Throws std::invalid_argument when
@@ -126,7 +144,8 @@ std::vector<SamePlaneMeasurement> associateSamePlanePoints(const F2FResult& f2f,
                                                            const std::vector<Eigen::Vector3d>& query_points_r,
                                                            int newest_id, const Eigen::Isometry3d& T_w_rn,
                                                            const std::vector<F2FKeyframe>& keyframes,
-                                                           const SamePlaneOptions& options = {},
+                                                           const SamePlaneOptions& options,
+                                                           const SamePlaneCulling& culling,
                                                            SamePlaneStats* stats = nullptr);
 
 }  // namespace balins

@@ -4,6 +4,8 @@
 # with the base's total-least-squares fit they vanish identically (envelope
 # theorem, lidar/plane_point_ba_factor.h), so this variant sets the algebraic
 # fit and is compared with `algebraic_fit` (the same fit without the terms).
+# Both are variants of the paper's thickness residual.
 measurement:
+  formulation: thickness
   plane_fit: algebraic
   jacobian: with_plane_terms

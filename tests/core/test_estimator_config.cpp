@@ -4,6 +4,7 @@
 
 #include "core/config/yaml_reader.h"
 #include "core/estimator_config.h"
+#include "imu/gravity.h"
 
 namespace balins {
 namespace {
@@ -82,6 +83,45 @@ TEST_CASE("estimator config: the resolved YAML reads back to the same options", 
   // The default max_wait is infinite and must survive the round trip too.
   const EstimatorOptions d = parseEstimatorConfig(estimatorConfigToYaml(EstimatorOptions{}), "defaults.yaml");
   CHECK(std::isinf(d.initialization.max_wait));
+}
+
+}  // namespace balins
+
+namespace balins {
+
+// The first keyframe's bias priors: their keys read and write, a negative
+// std is an error naming the key, and the defaults resolve to the figures
+// the options' comments promise (estimator_options.h, PriorOptions).
+TEST_CASE("estimator config: the bias priors are read, written back and range-checked", "[core][config]") {
+  using Catch::Matchers::Contains;
+  const EstimatorOptions o = parseEstimatorConfig("priors: {gyro_bias_std: 0.001, accel_bias_std: 0.05}\n", "test.yaml");
+  CHECK(o.priors.gyro_bias_std == 0.001);
+  CHECK(o.priors.accel_bias_std == 0.05);
+  const EstimatorOptions back = parseEstimatorConfig(estimatorConfigToYaml(o), "resolved.yaml");
+  CHECK(back.priors.gyro_bias_std == 0.001);
+  CHECK(back.priors.accel_bias_std == 0.05);
+  CHECK_THAT(errorOf("priors: {accel_bias_std: -0.01}\n"), Contains("priors.accel_bias_std"));
+  CHECK_THAT(errorOf("priors: {gyro_bias_std: -1}\n"), Contains("priors.gyro_bias_std"));
+  CHECK_THAT(errorOf("priors: {accel_bias_stdev: 0.05}\n"), Contains("accel_bias_stdev"));
+
+  // Given values are used as they are.
+  CHECK(initialBiasStds(o).gyro == 0.001);
+  CHECK(initialBiasStds(o).accel == 0.05);
+  // Defaults: gyro at the in-run std; accelerometer at the turn-on figure
+  // (1.4 mg here), the in-run std (50 mGal = 0.5 mg) being smaller.
+  EstimatorOptions d;
+  d.imu_noise.gyro_bias_std_deg_h = 36.0;
+  d.imu_noise.accel_bias_std_mgal = 50.0;
+  d.imu_noise.accel_turn_on_bias_mg = 1.4;
+  CHECK(initialBiasStds(d).gyro == Approx(36.0 * M_PI / 180.0 / 3600.0).epsilon(1e-12));
+  CHECK(initialBiasStds(d).accel == Approx(1.4e-3 * kStandardGravity).epsilon(1e-12));
+  // An in-run std above the turn-on figure wins; an unstated turn-on bias
+  // falls back to kUnstatedAccelTurnOnBiasMg.
+  d.imu_noise.accel_bias_std_mgal = 2500.0;
+  CHECK(initialBiasStds(d).accel == Approx(2500.0e-5).epsilon(1e-12));
+  d.imu_noise.accel_bias_std_mgal = 50.0;
+  d.imu_noise.accel_turn_on_bias_mg = 0.0;
+  CHECK(initialBiasStds(d).accel == Approx(kUnstatedAccelTurnOnBiasMg * 1e-3 * kStandardGravity).epsilon(1e-12));
 }
 
 }  // namespace balins

@@ -15,9 +15,18 @@
 namespace balins {
 namespace {
 
-EstimatorOptions fixtureOptions(MeasurementModel model) {
+EstimatorOptions fixtureOptions(MeasurementModel model, BaFormulation formulation = BaFormulation::kThickness) {
   EstimatorOptions o;
   o.model = model;
+  o.formulation = formulation;
+  // The room is noise-free, so the adaptive sigma (eq. 14) would sit at its
+  // floor; a floor at a LiDAR's range noise (2 cm) keeps a 5 cm error of the
+  // newest pose in Huber's quadratic zone, as real data does.
+  o.same_plane.min_sigma_eps = 0.02;
+  // min_cost_change stops a solve whose cost moves by less than noise
+  // could tell; without noise nothing is below it, and the checks here ask
+  // for round-off.
+  o.optimization.min_cost_change = 0.0;
   o.calibration.estimate_extrinsic = false;
   o.calibration.estimate_time_delay = false;
   return o;
@@ -91,8 +100,10 @@ TEST_CASE("LiDAR constraints of an exact window vanish at the truth and see a mo
     fx.addKeyframes(5);
     SlidingWindow& w = fx.window();
     LidarConstraintStats stats;
-    const std::vector<LidarConstraint> constraints = buildLidarConstraints(
-        constraintKeyframes(w), w.newest().query_points, w.extrinsic(), w.timeDelay(), fx.options(), &stats);
+    const std::vector<LidarConstraint> constraints =
+        buildLidarConstraints(constraintKeyframes(w), w.newest().query_points, w.extrinsic(), w.timeDelay(),
+                              fx.options(), &stats)
+            .factors;
     REQUIRE(constraints.size() > 100);
     CHECK(stats.used_point_to_plane == (model == MeasurementModel::kFfLins));
     for (const LidarConstraint& c : constraints) {
@@ -113,8 +124,8 @@ TEST_CASE("LiDAR constraints of an exact window vanish at the truth and see a mo
 // Zero-residual problem: Gauss-Newton converges quadratically, so 15 LM
 // iterations from 5 cm / 0.3 deg end at round-off; 1e-6 m and 1e-6 rad
 // leave four orders of magnitude to the perturbation.
-void checkRecoversPerturbedPose(MeasurementModel model) {
-  test::WindowFixture fx(fixtureOptions(model));
+void checkRecoversPerturbedPose(MeasurementModel model, BaFormulation formulation = BaFormulation::kThickness) {
+  test::WindowFixture fx(fixtureOptions(model, formulation));
   fx.addKeyframes(4);
   fx.addKeyframe(4, test::perturbed(fx.truth(4), Eigen::Vector3d(0.05, -0.03, 0.02), Eigen::Vector3d(3e-3, -2e-3, 4e-3)));
   WindowSolver solver(fx.options());
@@ -130,6 +141,20 @@ void checkRecoversPerturbedPose(MeasurementModel model) {
 
 TEST_CASE("the window solve recovers a perturbed newest pose (FF-LINS point-to-plane)", "[core][window]") {
   checkRecoversPerturbedPose(MeasurementModel::kFfLins);
+}
+
+TEST_CASE("the window solve recovers a perturbed newest pose (plane landmarks)", "[core][window]") {
+  checkRecoversPerturbedPose(MeasurementModel::kBaLins, BaFormulation::kPlaneLandmarks);
+}
+
+// The thickness cost with its second-order term ends about where the
+// Gauss-Newton thickness does (1.5 cm left): on this window the clamped
+// curvature does not restore quadratic convergence, although it does for
+// the isolated clusters of tests/lidar/test_plane_formulations_solve.cpp
+// (docs/design.md, "The plane-point BA formulations").
+TEST_CASE("the window solve recovers a perturbed newest pose (thickness with its curvature)",
+          "[core][window][!shouldfail]") {
+  checkRecoversPerturbedPose(MeasurementModel::kBaLins, BaFormulation::kThicknessCurvature);
 }
 
 // The paper's thickness residual fails this: its Gauss-Newton Hessian has
@@ -154,8 +179,10 @@ TEST_CASE("outlier culling removes a planted outlier and nothing else", "[core][
   fx.addKeyframe(4, fx.truth(4));
   SlidingWindow& w = fx.window();
   const Eigen::Vector3d outlier_r = w.newest().query_points.back();
-  const std::vector<LidarConstraint> constraints = buildLidarConstraints(
-      constraintKeyframes(w), w.newest().query_points, w.extrinsic(), w.timeDelay(), fx.options(), nullptr);
+  const std::vector<LidarConstraint> constraints =
+      buildLidarConstraints(constraintKeyframes(w), w.newest().query_points, w.extrinsic(), w.timeDelay(),
+                            fx.options(), nullptr)
+          .factors;
   int outlier_factors = 0;
   for (const LidarConstraint& c : constraints) {
     std::vector<const double*> values;
@@ -243,6 +270,35 @@ TEST_CASE("calibration gating holds until the window is full and t_d below the s
     WindowSolver(b.options()).solve(b.window());
     CHECK_FALSE(b.window().extrinsic()->isFixed());
     CHECK_FALSE(b.window().timeDelay()->isFixed());
+  }
+}
+
+// At constant velocity without rotation nothing of the calibration is
+// observable from frame-to-frame LiDAR factors and the IMU: a lever arm
+// moves every LiDAR pose alike (the gauge), an extrinsic rotation or a t_d
+// trades against the velocity. The gate holds all seven directions there;
+// the first keyframe's pose prior would pass for evidence of the lever arm
+// if it counted.
+TEST_CASE("the observability gate holds the calibration where the motion does not observe it", "[core][window]") {
+  EstimatorOptions o = fixtureOptions(MeasurementModel::kBaLins, BaFormulation::kPlaneLandmarks);
+  o.window_size = 4;
+  o.calibration.estimate_extrinsic = true;
+  o.calibration.estimate_time_delay = true;
+  for (const double ratio : {1.0, 0.0}) {
+    o.calibration.min_information_ratio = ratio;
+    test::WindowFixture fx(o);
+    fx.addKeyframes(5);
+    SlidingWindow& w = fx.window();
+    const Eigen::VectorXd extrinsic_before = w.extrinsic()->vector();
+    const WindowSolveOutcome outcome = WindowSolver(fx.options()).solve(w);
+    INFO("min_information_ratio " << ratio);
+    REQUIRE_FALSE(w.extrinsic()->isFixed());
+    REQUIRE_FALSE(w.timeDelay()->isFixed());
+    CHECK(outcome.held_calibration_directions == (ratio > 0.0 ? 7 : 0));
+    if (ratio > 0.0) {
+      CHECK((w.extrinsic()->vector() - extrinsic_before).norm() < 1e-9);
+      CHECK(std::abs(w.timeDelayValue()) < 1e-9);
+    }
   }
 }
 

@@ -335,6 +335,9 @@ TEST_CASE("F2F association equals a brute-force reference, queries beyond the ga
 
 namespace {
 
+// The culling fit the association tests were written for: FF-LINS's algebraic plane.
+const SamePlaneCulling kAlgebraicCulling{PlaneFitMethod::kAlgebraic, PlaneFitOptions{}, false};
+
 // A hand-built window on the world plane z = 0: keyframes 0..K-1 at known
 // poses, each with one F2F association for a single query point whose
 // world position is (3, 1, 0). Neighbour j of every keyframe lies on the
@@ -412,7 +415,7 @@ HandWindow makeHandWindow(int K, std::uint32_t seed) {
 }
 
 SamePlaneMeasurement onlyMeasurement(const HandWindow& h, const SamePlaneOptions& o, SamePlaneStats* stats) {
-  const auto m = associateSamePlanePoints(h.f2f, h.query_r, h.newestId(), h.T_w_rn, h.keyframes(), o, stats);
+  const auto m = associateSamePlanePoints(h.f2f, h.query_r, h.newestId(), h.T_w_rn, h.keyframes(), o, kAlgebraicCulling, stats);
   REQUIRE(m.size() == 1);
   return m[0];
 }
@@ -511,7 +514,7 @@ TEST_CASE("same-plane culling removes outliers injected at known points", "[lida
   SECTION("the query point itself is an outlier: no measurement") {
     HandWindow h = makeHandWindow(8, 16);
     h.query_r[0] = h.T_w_rn.inverse() * Eigen::Vector3d(3.0, 1.0, 0.05);
-    const auto m = associateSamePlanePoints(h.f2f, h.query_r, h.newestId(), h.T_w_rn, h.keyframes(), {}, &stats);
+    const auto m = associateSamePlanePoints(h.f2f, h.query_r, h.newestId(), h.T_w_rn, h.keyframes(), {}, kAlgebraicCulling, &stats);
     CHECK(m.empty());
     CHECK(stats.query_point_outlier == 1);
   }
@@ -519,20 +522,20 @@ TEST_CASE("same-plane culling removes outliers injected at known points", "[lida
     HandWindow h = makeHandWindow(5, 17);  // 6 points
     h.lift(1, 0, 0.05);
     h.lift(3, 0, -0.07);  // 4 left < 5
-    const auto m = associateSamePlanePoints(h.f2f, h.query_r, h.newestId(), h.T_w_rn, h.keyframes(), {}, &stats);
+    const auto m = associateSamePlanePoints(h.f2f, h.query_r, h.newestId(), h.T_w_rn, h.keyframes(), {}, kAlgebraicCulling, &stats);
     CHECK(m.empty());
     CHECK(stats.too_few_after_culling == 1);
   }
   SECTION("too few keyframes to start with") {
     HandWindow h = makeHandWindow(3, 18);  // 4 points < 5
-    const auto m = associateSamePlanePoints(h.f2f, h.query_r, h.newestId(), h.T_w_rn, h.keyframes(), {}, &stats);
+    const auto m = associateSamePlanePoints(h.f2f, h.query_r, h.newestId(), h.T_w_rn, h.keyframes(), {}, kAlgebraicCulling, &stats);
     CHECK(m.empty());
     CHECK(stats.too_few_keyframes == 1);
   }
   SECTION("an F2F result that does not fit its keyframes is refused, naming what is wrong") {
     HandWindow h = makeHandWindow(6, 19);
     auto call = [&] {
-      return associateSamePlanePoints(h.f2f, h.query_r, h.newestId(), h.T_w_rn, h.keyframes(), {}, &stats);
+      return associateSamePlanePoints(h.f2f, h.query_r, h.newestId(), h.T_w_rn, h.keyframes(), {}, kAlgebraicCulling, &stats);
     };
     REQUIRE(call().size() == 1);
     h.f2f.by_query.pop_back();
@@ -558,7 +561,7 @@ TEST_CASE("F2F + same-plane association on the room: true planes, eq. (14), smal
   const F2FResult f2f = associateFrameToFrame(w.query_r, w.newestPose(), keyframes);
   SamePlaneStats stats;
   const auto measurements =
-      associateSamePlanePoints(f2f, w.query_r, w.newestId(), w.newestPose(), keyframes, {}, &stats);
+      associateSamePlanePoints(f2f, w.query_r, w.newestId(), w.newestPose(), keyframes, {}, kAlgebraicCulling, &stats);
   INFO(f2f.stats.summary() << "\n" << stats.summary());
   REQUIRE(measurements.size() > 300);
   std::size_t wrong = 0, wrong_inside = 0;

@@ -66,7 +66,7 @@ TEST_CASE("figures: evaluation cost per factor, N = 8", "[.figures]") {
   const PlaneFitResult fit = fitPlane(pw.data(), N, PlaneFitMethod::kTotalLeastSquares);
   Eigen::Vector4d plane;
   setPlaneValues(fit.plane, plane.data());
-  const PlaneLandmarkFactor landmark(s.points_r[3], s.motions[3], 0.02);
+  const PlaneLandmarkFactor landmark(s.points_r[3], s.motions[3], 0.02, Eigen::Vector3d::Zero());
   const double* lv[4] = {values[3], values[N], values[N + 1], plane.data()};
   double lj[6 + 6 + 1 + 3];
   double* ljp[4] = {lj, lj + 6, lj + 12, lj + 13};

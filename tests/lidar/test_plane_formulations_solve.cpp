@@ -110,7 +110,7 @@ void build(const Window& w, Formulation formulation, bool eliminate_planes, Wind
       const PlaneLandmarkCluster c =
           buildPlaneLandmark(m, w.motions, pose_values, out->extrinsic->values(), w.t_d, kNoise);
       REQUIRE(c.ok());
-      ParameterBlock* plane = problem.addParameterBlock(makePlaneBlock(c.plane_w, "plane" + std::to_string(m.query)));
+      ParameterBlock* plane = problem.addParameterBlock(makePlaneBlock(c.blockValue(), "plane" + std::to_string(m.query)));
       plane->setEliminated(eliminate_planes);
       out->planes.push_back(plane);
       for (std::size_t i = 0; i < c.factors.size(); ++i)

@@ -148,6 +148,14 @@ std::vector<const double*> landmarkValues(const Scene& s, int i, const Eigen::Ve
   return {s.poses[i].data(), s.extrinsic.data(), &s.t_d, plane.data()};
 }
 
+// An anchor near the scene's points: their centroid moved by ~0.5 m (a
+// factor's anchor is a fixed point; any point must give exact Jacobians).
+Eigen::Vector3d anchorNearScene(std::mt19937& rng, const Scene& s) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : s.worldPoints()) c += p;
+  return c / static_cast<double>(s.points_r.size()) + randomVector(rng, 0.5);
+}
+
 // A plane near the scene's points: the TLS fit tilted by ~0.1 rad and moved by ~0.2 m.
 Eigen::Vector4d planeNearScene(std::mt19937& rng, const Scene& s) {
   const std::vector<Eigen::Vector3d> pw = s.worldPoints();
@@ -167,12 +175,13 @@ TEST_CASE("plane landmark factor: residual is the whitened point-plane distance 
   std::mt19937 rng(21);
   const Scene s = makeScene(rng, 6, kNoise, 5);
   const Eigen::Vector4d plane = planeNearScene(rng, s);
+  const Eigen::Vector3d anchor = anchorNearScene(rng, s);
   for (int i = 0; i < 6; ++i) {
-    const PlaneLandmarkFactor f(s.points_r[i], s.motions[i], kSigma);
+    const PlaneLandmarkFactor f(s.points_r[i], s.motions[i], kSigma, anchor);
     double r = 0.0;
     REQUIRE(f.evaluate(landmarkValues(s, i, plane).data(), &r, nullptr));
     const Eigen::Vector3d p_w = pointInWorld(s.poses[i].data(), s.extrinsic.data(), s.t_d, s.motions[i], s.points_r[i]);
-    CHECK(r == Approx((plane.head<3>().dot(p_w) + plane[3]) / kSigma).epsilon(1e-12));
+    CHECK(r == Approx((plane.head<3>().dot(p_w - anchor) + plane[3]) / kSigma).epsilon(1e-12));
   }
 }
 
@@ -181,8 +190,9 @@ TEST_CASE("plane landmark factor: Jacobians match central differences at random 
     std::mt19937 rng(seed);
     const Scene s = makeScene(rng, 7, kNoise, 6);
     const Eigen::Vector4d plane = planeNearScene(rng, s);
+    const Eigen::Vector3d anchor = anchorNearScene(rng, s);
     for (int i = 0; i < 7; ++i) {
-      const PlaneLandmarkFactor f(s.points_r[i], s.motions[i], kSigma);
+      const PlaneLandmarkFactor f(s.points_r[i], s.motions[i], kSigma, anchor);
       const JacobianCheck check = checkJacobians(f, landmarkValues(s, i, plane), landmarkManifolds());
       INFO("seed " << seed << ", point " << i << "\n" << check.report());
       CHECK(check.passed(kTolerance));
@@ -194,7 +204,7 @@ TEST_CASE("plane landmark factor: a wrong sign in any block fails the check", "[
   std::mt19937 rng(36);
   const Scene s = makeScene(rng, 5, kNoise, 4);
   const Eigen::Vector4d plane = planeNearScene(rng, s);
-  const PlaneLandmarkFactor f(s.points_r[2], s.motions[2], kSigma);
+  const PlaneLandmarkFactor f(s.points_r[2], s.motions[2], kSigma, anchorNearScene(rng, s));
   struct Flip {
     int block, begin, end;
     const char* what;
@@ -213,11 +223,14 @@ TEST_CASE("plane landmark factor: a wrong sign in any block fails the check", "[
 
 TEST_CASE("plane landmark factor rejects bad input", "[lidar][plane_landmark]") {
   const KeyframeMotion motion;
-  CHECK_THROWS_WITH(PlaneLandmarkFactor(Eigen::Vector3d(1, 2, 3), motion, 0.0), Catch::Contains("sigma"));
-  CHECK_THROWS_AS(PlaneLandmarkFactor(Eigen::Vector3d(1, 2, std::nan("")), motion, 0.02), std::invalid_argument);
+  const Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  CHECK_THROWS_WITH(PlaneLandmarkFactor(Eigen::Vector3d(1, 2, 3), motion, 0.0, a), Catch::Contains("sigma"));
+  CHECK_THROWS_AS(PlaneLandmarkFactor(Eigen::Vector3d(1, 2, std::nan("")), motion, 0.02, a), std::invalid_argument);
+  CHECK_THROWS_AS(PlaneLandmarkFactor(Eigen::Vector3d(1, 2, 3), motion, 0.02, Eigen::Vector3d::Constant(std::nan(""))),
+                  std::invalid_argument);
   KeyframeMotion bad;
   bad.t_d_ref = std::nan("");
-  CHECK_THROWS_AS(PlaneLandmarkFactor(Eigen::Vector3d(1, 2, 3), bad, 0.02), std::invalid_argument);
+  CHECK_THROWS_AS(PlaneLandmarkFactor(Eigen::Vector3d(1, 2, 3), bad, 0.02, a), std::invalid_argument);
 }
 
 namespace {
@@ -251,7 +264,12 @@ TEST_CASE("buildPlaneLandmark: TLS plane of the points at the states, one factor
   CHECK(c.thickness == Approx(fit.thickness).epsilon(1e-12));
   CHECK(std::abs(c.plane_w.n.dot(fit.plane.n)) == Approx(1.0).epsilon(1e-12));
   Eigen::Vector4d plane;
-  setPlaneValues(c.plane_w, plane.data());
+  // The block value is the plane about the anchor, the points' centroid.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : pw) centroid += p;
+  CHECK((c.anchor_w - centroid / 8.0).norm() < 1e-12 * centroid.norm());
+  CHECK(std::abs(c.blockValue().d) < 1e-12 * centroid.norm());  // the TLS plane passes through the centroid
+  setPlaneValues(c.blockValue(), plane.data());
   // sum r_i^2 = N Gamma / sigma^2, and the plane's gradient sum r_i J_plane,i
   // is zero at the TLS plane (rounding: ~1e-16 x |r| |J| x N ~ 1e-11).
   double sum_r2 = 0.0, scale = 0.0;

@@ -264,7 +264,7 @@ TEST_CASE("makePlanePointBaFactor takes the measurement's points, newest last, a
   REQUIRE(factor->numBlocks() == 8);
   CHECK(factor->tangentSizes() == std::vector<int>{6, 6, 6, 6, 6, 6, 6, 1});
   CHECK(factor->sigmaGamma() == kSigmaGamma);
-  const auto direct = makeFactor(s, PlaneFitMethod::kAlgebraic, BaJacobian::kPaper, kSigmaGamma);
+  const auto direct = makeFactor(s, PlaneFitMethod::kTotalLeastSquares, BaJacobian::kPaper, kSigmaGamma);  // the defaults
   double r1 = 0, r2 = 0;
   REQUIRE(factor->evaluate(s.values().data(), &r1, nullptr));
   REQUIRE(direct.evaluate(s.values().data(), &r2, nullptr));

@@ -163,7 +163,7 @@ Eigen::VectorXd pointJacobianTerm(const Scene& s, const std::vector<const double
   const int N = static_cast<int>(s.poses.size());
   Eigen::VectorXd d = Eigen::VectorXd::Zero(6 * N + 7);
   for (int i = 0; i < N; ++i) {
-    const PlaneLandmarkFactor f(s.points_r[i], s.motions[i], 1.0);
+    const PlaneLandmarkFactor f(s.points_r[i], s.motions[i], 1.0, Eigen::Vector3d::Zero());
     const std::vector<RowMajorMatrixXd> J = analyticJacobians(f, {values[i], values[N], values[N + 1], plane.data()});
     d.segment<6>(6 * i) += c[i] * J[0].row(0).transpose();
     d.segment<6>(6 * N) += c[i] * J[1].row(0).transpose();
@@ -295,7 +295,8 @@ TEST_CASE("BA factor second-order term: option, evaluateWithCurvature and the al
   CHECK(checkJacobians(factor, s.values(), s.manifolds()).passed(1e-6));
 
   PlanePointBaOptions algebraic;
-  algebraic.second_order_curvature = true;  // fit = kAlgebraic (the default)
+  algebraic.fit = PlaneFitMethod::kAlgebraic;
+  algebraic.second_order_curvature = true;
   CHECK_THROWS_WITH(PlanePointBaFactor(s.points_r, s.motions, s.newest, kSigmaGamma, algebraic),
                     Catch::Contains("second_order_curvature needs fit = total_least_squares"));
   PlanePointBaOptions plain;
@@ -363,7 +364,7 @@ TEST_CASE("one cluster: (b)'s Schur complement is the Hessian of N Gamma; (a)'s 
   setPlaneValues(fit.plane, plane.data());
   Eigen::MatrixXd Jz = Eigen::MatrixXd::Zero(N, N), Jplane(N, 3);
   for (int i = 0; i < N; ++i) {
-    const PlaneLandmarkFactor f(p_w[i], KeyframeMotion{}, sigma);
+    const PlaneLandmarkFactor f(p_w[i], KeyframeMotion{}, sigma, Eigen::Vector3d::Zero());
     const std::vector<RowMajorMatrixXd> J =
         analyticJacobians(f, {identity.data(), identity.data(), &t_d, plane.data()});
     Jz(i, i) = J[0].leftCols<3>().row(0).dot(n);

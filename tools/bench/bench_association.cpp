@@ -229,7 +229,7 @@ int main(int argc, char** argv) {
   SamePlaneStats sp_stats;
   const double same_plane_ms = medianMs(repetitions, [&] {
     sp_stats = SamePlaneStats{};
-    measurements = associateSamePlanePoints(f2f, query, newest_id, T_w_r.back(), keyframes, {}, &sp_stats);
+    measurements = associateSamePlanePoints(f2f, query, newest_id, T_w_r.back(), keyframes, {}, SamePlaneCulling{}, &sp_stats);
   });
   const double same_plane_wall_ms = last_wall_ms;
 

@@ -120,13 +120,17 @@ RunArguments parseArguments(int argc, char** argv) {
 // Everything the run collects from the estimator's outputs.
 struct RunRecorder {
   eval::Trajectory realtime, keyframes;
+  KeyframeEstimate last_keyframe;
   std::vector<CalibrationEstimate> calibrations;
   std::vector<std::string> events;
   bool quiet = false;
 
   void attach(Estimator& e) {
     e.setRealtimeCallback([this](const RealtimePose& p) { realtime.push_back({p.t, p.p_w_b, p.q_w_b}); });
-    e.setKeyframeCallback([this](const KeyframeEstimate& k) { keyframes.push_back({k.t, k.p_w_b, k.q_w_b}); });
+    e.setKeyframeCallback([this](const KeyframeEstimate& k) {
+      keyframes.push_back({k.t, k.p_w_b, k.q_w_b});
+      last_keyframe = k;
+    });
     e.setCalibrationCallback([this](const CalibrationEstimate& c) { calibrations.push_back(c); });
     e.setEventCallback([this](const EstimatorEvent& ev) {
       std::ostringstream os;
@@ -189,15 +193,71 @@ void writeCalibrationCsv(const std::string& path, const std::vector<CalibrationE
 void writeTimingsCsv(const std::string& path, const std::vector<KeyframeTiming>& timings) {
   std::ofstream out(path);
   out << "keyframe,t,map_update_s,association_s,first_solve_s,outlier_culling_s,second_solve_s,"
-         "marginalization_s,total_s,first_iterations,second_iterations,lidar_factors,culled_factors\n"
+         "marginalization_s,total_s,first_iterations,second_iterations,lidar_factors,culled_factors,"
+         "first_termination,second_termination,held_calibration_directions\n"
       << std::setprecision(9);
   for (const KeyframeTiming& k : timings) {
     out << k.keyframe << "," << std::setprecision(17) << k.t << std::setprecision(9) << "," << k.map_update << ","
         << k.association << "," << k.first_solve << "," << k.outlier_culling << "," << k.second_solve << ","
         << k.marginalization << "," << k.total << "," << k.first_iterations << "," << k.second_iterations << ","
-        << k.lidar_factors << "," << k.culled_factors << "\n";
+        << k.lidar_factors << "," << k.culled_factors << "," << terminationToken(k.first_termination) << ","
+        << terminationToken(k.second_termination) << "," << k.held_calibration_directions << "\n";
   }
   if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+// The last keyframe's biases against the initial bias prior (in sigmas of
+// the prior, largest axis), and a warning line when one sits beyond
+// kBiasWarningSigmas: the prior was too tight for this IMU, or the
+// accelerometer's unit or scale is off.
+constexpr double kBiasWarningSigmas = 3.0;
+
+std::string biasSummary(const Estimator& estimator, const KeyframeEstimate& last) {
+  BiasPrior prior;
+  if (!estimator.initialBiasPrior(&prior)) return "";
+  constexpr double kDegH = 180.0 / M_PI * 3600.0, kMg = 1.0 / 9.80665e-3;
+  const double gyro_sigmas = (last.bg - prior.bg).cwiseAbs().maxCoeff() / prior.gyro_std;
+  const double accel_sigmas = (last.ba - prior.ba).cwiseAbs().maxCoeff() / prior.accel_std;
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(2) << "biases           gyro [" << (kDegH * last.bg).transpose()
+     << "] deg/h, accel [" << (kMg * last.ba).transpose() << "] mg at the last keyframe; from the initial prior "
+     << gyro_sigmas << " and " << accel_sigmas << " sigma (prior 1 sigma " << kDegH * prior.gyro_std << " deg/h, "
+     << kMg * prior.accel_std << " mg)\n";
+  const auto warn = [&](const char* name, double sigmas, const char* keys) {
+    if (sigmas <= kBiasWarningSigmas) return;
+    os << "WARNING          the " << name << " bias estimate is " << sigmas << " sigma from its initial prior: the"
+       << " prior is too tight for this IMU (" << keys << "), or the data's unit or scale is off\n";
+  };
+  warn("gyro", gyro_sigmas, "priors.gyro_bias_std, imu.gyro_bias_std_deg_h");
+  warn("accelerometer", accel_sigmas, "priors.accel_bias_std, imu.accel_turn_on_bias_mg");
+  return os.str();
+}
+
+// The share of window solves that ended on a tolerance before their
+// iteration caps; a capped window has not converged (see timings.csv).
+// LM iterations (both steps) per window solve.
+double iterationsPerWindow(const std::vector<KeyframeTiming>& timings) {
+  double sum = 0.0;
+  int solved = 0;
+  for (const KeyframeTiming& k : timings) {
+    if (k.first_termination == TerminationReason::kNotRun && k.second_termination == TerminationReason::kNotRun) continue;
+    sum += k.first_iterations + k.second_iterations;
+    ++solved;
+  }
+  return solved > 0 ? sum / solved : std::nan("");
+}
+
+double convergedFraction(const EstimatorStatistics& st) {
+  return st.solved_windows > 0 ? static_cast<double>(st.converged_windows) / st.solved_windows : std::nan("");
+}
+
+std::string convergenceSummary(const EstimatorStatistics& st, const std::vector<KeyframeTiming>& timings) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(1) << iterationsPerWindow(timings) << " LM iterations per window; "
+     << st.converged_windows << " of " << st.solved_windows
+     << " windows converged before their iteration caps (" << 100.0 * convergedFraction(st) << " %); first step "
+     << st.first_step_converged_windows << " (before the outlier culling)";
+  return os.str();
 }
 
 std::string jsonNumber(double v) {
@@ -285,11 +345,13 @@ int runRun(int argc, char** argv) {
           << " s wall incl. reading)\nequivalent FPS   " << equivalent_fps << " (duration / processing x "
           << lidar_rate << " Hz)\nwindows          " << st.degenerate_windows << " degenerate, "
           << st.few_constraint_windows << " with too few LiDAR constraints, " << st.rejected_solves
-          << " rejected solves, " << st.time_delay_resets << " t_d resets\n";
+          << " rejected solves, " << st.time_delay_resets << " t_d resets\n"
+          << "convergence      " << convergenceSummary(st, estimator.keyframeTimings()) << "\n";
   const CalibrationEstimate cal = estimator.calibration();
   summary << std::setprecision(5) << "extrinsic        p_b_r [" << cal.p_b_r.transpose() << "] m, q_wxyz ["
           << cal.q_b_r.w() << " " << cal.q_b_r.x() << " " << cal.q_b_r.y() << " " << cal.q_b_r.z()
           << "]\ntime delay       " << 1e3 * cal.time_delay << " ms\n";
+  summary << biasSummary(estimator, recorder.last_keyframe);
   double ext_rot_err = std::nan(""), ext_pos_err = std::nan(""), td_err = std::nan("");
   if (has_dataset && ds.hasTruth()) {
     const auto& tr = ds.truth();
@@ -328,7 +390,11 @@ int runRun(int argc, char** argv) {
       << ",\n  \"keyframe_are_deg\": " << jsonNumber(kf_are) << ",\n  \"extrinsic_rotation_error_deg\": "
       << jsonNumber(ext_rot_err) << ",\n  \"extrinsic_position_error_m\": " << jsonNumber(ext_pos_err)
       << ",\n  \"time_delay_error_s\": " << jsonNumber(td_err) << ",\n  \"degenerate_windows\": "
-      << st.degenerate_windows << ",\n  \"rejected_solves\": " << st.rejected_solves << "\n}\n";
+      << st.degenerate_windows << ",\n  \"rejected_solves\": " << st.rejected_solves
+      << ",\n  \"solved_windows\": " << st.solved_windows << ",\n  \"converged_windows\": " << st.converged_windows
+      << ",\n  \"windows_converged_fraction\": " << jsonNumber(convergedFraction(st))
+      << ",\n  \"lm_iterations_per_window\": " << jsonNumber(iterationsPerWindow(estimator.keyframeTimings()))
+      << "\n}\n";
   eval::writeTextFile(dir + "run.json", run.str());
   if (!args.quiet) std::fprintf(stderr, "%s", summary.str().c_str());
   std::printf("%s", summary.str().c_str());
