@@ -23,11 +23,9 @@ SolverOptions tightOptions() {
   return o;
 }
 
-}  // namespace
-
-TEST_CASE("LM: Rosenbrock reaches (1, 1)", "[lm]") {
-  // r = [10 (x2 - x1^2), 1 - x1]; cost 1/2 |r|^2 is Rosenbrock's function / 2.
-  Problem problem;
+// r = [10 (x2 - x1^2), 1 - x1] from (-1.2, 1); cost 1/2 |r|^2 is
+// Rosenbrock's function / 2, minimum 0 at (1, 1).
+ParameterBlock* addRosenbrock(Problem& problem) {
   auto x = problem.addParameterBlock(ParameterBlock::euclidean(Eigen::Vector2d(-1.2, 1.0)));
   problem.addFactor(std::make_shared<FunctionFactor>(
                         2, 2,
@@ -42,6 +40,14 @@ TEST_CASE("LM: Rosenbrock reaches (1, 1)", "[lm]") {
                         },
                         "rosenbrock"),
                     {x});
+  return x;
+}
+
+}  // namespace
+
+TEST_CASE("LM: Rosenbrock reaches (1, 1)", "[lm]") {
+  Problem problem;
+  ParameterBlock* x = addRosenbrock(problem);
   const SolverSummary s = solve(problem, tightOptions());
   INFO(s.report());
   // Zero-residual problem with a regular Jacobian at the minimum: Gauss-Newton
@@ -58,25 +64,9 @@ TEST_CASE("LM: Rosenbrock reaches (1, 1)", "[lm]") {
 // whose cost change is at most that amount, and not before: every earlier
 // step changed the cost by more.
 TEST_CASE("LM: the absolute function tolerance stops at the first small enough change", "[lm]") {
-  auto rosenbrock = [](Problem& problem) {
-    auto x = problem.addParameterBlock(ParameterBlock::euclidean(Eigen::Vector2d(-1.2, 1.0)));
-    problem.addFactor(std::make_shared<FunctionFactor>(
-                          2, 2,
-                          [](const double* v, double* r, double* J) {
-                            r[0] = 10.0 * (v[1] - v[0] * v[0]);
-                            r[1] = 1.0 - v[0];
-                            if (J) {
-                              J[0] = -20.0 * v[0]; J[1] = 10.0;
-                              J[2] = -1.0;         J[3] = 0.0;
-                            }
-                            return true;
-                          },
-                          "rosenbrock"),
-                      {x});
-  };
   Problem tight_problem, loose_problem;
-  rosenbrock(tight_problem);
-  rosenbrock(loose_problem);
+  addRosenbrock(tight_problem);
+  addRosenbrock(loose_problem);
   const SolverSummary tight = solve(tight_problem, tightOptions());
   SolverOptions o = tightOptions();
   o.function_tolerance_absolute = 1e-3;

@@ -15,6 +15,15 @@ using namespace balins::testing;
 
 namespace {
 
+// r x c standard normal entries.
+Eigen::MatrixXd randomMatrix(std::mt19937& rng, int r, int c) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::MatrixXd m(r, c);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < c; ++j) m(i, j) = n(rng);
+  return m;
+}
+
 SolverOptions tight() {
   SolverOptions o;
   o.max_iterations = 100;
@@ -31,13 +40,7 @@ struct LinearChain {
   std::vector<ParameterBlock*> x;
   explicit LinearChain(unsigned seed) {
     std::mt19937 rng(seed);
-    std::normal_distribution<double> n(0.0, 1.0);
-    auto randm = [&](int r, int c) {
-      Eigen::MatrixXd m(r, c);
-      for (int i = 0; i < r; ++i)
-        for (int j = 0; j < c; ++j) m(i, j) = n(rng);
-      return m;
-    };
+    auto randm = [&](int r, int c) { return randomMatrix(rng, r, c); };
     for (int i = 0; i < 6; ++i)
       x.push_back(problem.addParameterBlock(ParameterBlock::euclidean(randm(2, 1), "x" + std::to_string(i))));
     problem.addFactor(std::make_shared<LinearFactor>(std::vector<Eigen::MatrixXd>{randm(2, 2)}, randm(2, 1)), {x[0]});
@@ -313,13 +316,7 @@ Eigen::VectorXd schurRhs(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, int
 // the prior gives exactly the marginal of the whole problem, no more.
 TEST_CASE("marginalization: remeasured factors are not counted twice", "[marginalization]") {
   std::mt19937 rng(5);
-  std::normal_distribution<double> n(0.0, 1.0);
-  auto randm = [&](int r, int c) {
-    Eigen::MatrixXd m(r, c);
-    for (int i = 0; i < r; ++i)
-      for (int j = 0; j < c; ++j) m(i, j) = n(rng);
-    return m;
-  };
+  auto randm = [&](int r, int c) { return randomMatrix(rng, r, c); };
   Problem problem;
   auto a = problem.addParameterBlock(ParameterBlock::euclidean(Eigen::Vector2d(0.3, -0.2)));
   auto d = problem.addParameterBlock(ParameterBlock::euclidean(Eigen::Vector2d(0.1, 0.4)));
