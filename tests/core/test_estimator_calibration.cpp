@@ -1,9 +1,10 @@
 // Online LiDAR-IMU calibration: from an extrinsic guess 3 deg and
 // 5 cm off and a time delay 10 ms off, the estimates converge within 60 s
 // (rotation < 0.2 deg, t_d < 1 ms of the truth) on a suite sequence.
-// FF-LINS mode does (0.07 deg, 0.5 ms); BA-LINS mode with plane landmarks
-// does not yet (0.68 deg, 2.4 ms; docs/measurements.md, "Online
-// calibration"), and its case is expected to fail until it does.
+// FF-LINS mode does; BA-LINS mode with plane landmarks does not yet (0.60
+// deg, 2.4 ms; docs/measurements.md, "Online calibration"): its case is
+// hidden from the default run (it costs 90 s to fail as expected) and runs
+// with `test_core_calibration "[open]"`.
 //
 // The sequence is park_handheld_01 (AVIA + BMI088, handheld walk): the
 // handheld sway rotates the sensor about all three axes, which is what makes
@@ -86,7 +87,7 @@ TEST_CASE("online calibration converges within 60 s on park_handheld_01 (FF-LINS
 }
 
 TEST_CASE("online calibration converges within 60 s on park_handheld_01 (BA-LINS mode)",
-          "[core][calibration][slow][!shouldfail]") {
+          "[.][open][core][calibration][slow][!shouldfail]") {
   checkCalibrationConverges(MeasurementModel::kBaLins);
 }
 
