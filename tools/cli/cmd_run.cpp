@@ -255,8 +255,8 @@ std::string convergenceSummary(const EstimatorStatistics& st, const std::vector<
   std::ostringstream os;
   os << std::fixed << std::setprecision(1) << iterationsPerWindow(timings) << " LM iterations per window; "
      << st.converged_windows << " of " << st.solved_windows
-     << " windows converged before their iteration caps (" << 100.0 * convergedFraction(st) << " %); first step "
-     << st.first_step_converged_windows << " (before the outlier culling)";
+     << " windows converged before their iteration caps (" << 100.0 * convergedFraction(st) << " %); the first step"
+     << " (before the outlier culling) in " << st.first_step_converged_windows;
   return os.str();
 }
 
