@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "solver/normal_equations.h"
+#include "solver/pseudo_inverse.h"
 
 namespace balins {
 namespace {
@@ -56,15 +57,10 @@ bool calibrationEvidence(const Problem& problem, const std::vector<FactorId>& me
   if (!others.empty()) {
     // Pseudo-inverse: without the priors the gauge (position, yaw) is a
     // null space of S_oo, and so is a bias no window factor constrains.
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S(others, others));
-    const Eigen::VectorXd& ev = es.eigenvalues();
-    const double limit = 1e-12 * std::max(ev.maxCoeff(), 0.0);
-    Eigen::VectorXd inv(ev.size());
-    for (int i = 0; i < ev.size(); ++i) inv[i] = ev[i] > limit ? 1.0 / ev[i] : 0.0;
-    const Eigen::MatrixXd V_oc = es.eigenvectors().transpose() * S(others, c);
-    const Eigen::VectorXd V_ob = es.eigenvectors().transpose() * b(others);
-    I -= V_oc.transpose() * inv.asDiagonal() * V_oc;
-    g -= V_oc.transpose() * inv.asDiagonal() * V_ob;
+    const Eigen::MatrixXd S_oo_pinv = pseudoInverse(S(others, others), 1e-12);
+    const Eigen::MatrixXd S_oc = S(others, c);
+    I -= S_oc.transpose() * S_oo_pinv * S_oc;
+    g -= S_oc.transpose() * (S_oo_pinv * b(others));
   }
   if (!I.allFinite() || !g.allFinite()) return false;
   evidence->information = 0.5 * (I + I.transpose());

@@ -267,13 +267,11 @@ int SlidingWindow::holdUnobservedCalibration() {
   // 1e-4 deg, 1 us at the defaults), far below anything the solve could
   // move them by.
   constexpr double kHoldWeight = 1e4;
-  Eigen::VectorXd x_now(extrinsic_->ambientSize() + time_delay_->ambientSize());
-  int n = 0;
-  for (const ParameterBlock* b : free_blocks) {
-    x_now.segment(n, b->ambientSize()) = b->vector();
-    n += b->ambientSize();
-  }
-  auto hold = std::make_shared<MarginalizationPrior>(targets, x_now.head(n), Eigen::MatrixXd(kHoldWeight * rows),
+  std::vector<double> x_now;
+  for (const ParameterBlock* b : free_blocks) x_now.insert(x_now.end(), b->values(), b->values() + b->ambientSize());
+  auto hold = std::make_shared<MarginalizationPrior>(targets,
+                                                     Eigen::Map<const Eigen::VectorXd>(x_now.data(), static_cast<Eigen::Index>(x_now.size())),
+                                                     Eigen::MatrixXd(kHoldWeight * rows),
                                                      Eigen::VectorXd::Zero(rows.rows()), 0.0);
   calibration_hold_id_ = problem_.addFactor(std::move(hold), free_blocks);
   has_calibration_hold_ = true;

@@ -14,6 +14,7 @@ add_library(balins_solver
   levenberg_marquardt.cpp
   solver_summary.cpp
   marginalization.cpp
+  pseudo_inverse.cpp
   thread_pool.cpp
 )
 target_include_directories(balins_solver PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

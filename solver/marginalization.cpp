@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "solver/normal_equations.h"
+#include "solver/pseudo_inverse.h"
 
 namespace balins {
 
@@ -17,18 +18,6 @@ std::vector<int> tangentSizesOf(const std::vector<const ParameterBlock*>& blocks
   std::vector<int> sizes;
   for (const ParameterBlock* b : blocks) sizes.push_back(b->tangentSize());
   return sizes;
-}
-
-// Pseudo-inverse of a symmetric PSD matrix: eigenvalues below
-// threshold * max(eigenvalue) are treated as zero.
-Eigen::MatrixXd pseudoInverse(const Eigen::MatrixXd& A, double threshold) {
-  if (A.rows() == 0) return A;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (A + A.transpose()));
-  const Eigen::VectorXd& ev = es.eigenvalues();
-  const double limit = threshold * std::max(ev.maxCoeff(), 0.0);
-  Eigen::VectorXd inv(ev.size());
-  for (int i = 0; i < ev.size(); ++i) inv[i] = (ev[i] > limit && ev[i] > 0.0) ? 1.0 / ev[i] : 0.0;
-  return es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
 }
 
 // A quadratic model c + g^T d + 1/2 d^T H d.

@@ -9,6 +9,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "solver/pseudo_inverse.h"
+
 namespace balins {
 
 namespace {
@@ -725,12 +727,7 @@ Eigen::MatrixXd NormalEquations::reducedInformation(double rank_threshold, Eigen
   for (const Plan::Elim& el : plan.elims) {
     const int ne = el.size;
     const Eigen::Map<const Eigen::MatrixXd> H_ee(h_ee_.data() + el.ee_offset, ne, ne);
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (H_ee + H_ee.transpose()));
-    const Eigen::VectorXd& ev = es.eigenvalues();
-    const double limit = rank_threshold * std::max(ev.maxCoeff(), 0.0);
-    Eigen::VectorXd inv(ne);
-    for (int i = 0; i < ne; ++i) inv[i] = (ev[i] > limit && ev[i] > 0.0) ? 1.0 / ev[i] : 0.0;
-    const Eigen::MatrixXd H_ee_pinv = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+    const Eigen::MatrixXd H_ee_pinv = pseudoInverse(H_ee, rank_threshold);
     const Eigen::VectorXd w_b = H_ee_pinv * b_.segment(el.offset, ne);
     for (int k1 = el.er_begin; k1 < el.er_end; ++k1) {
       const int r1 = plan.er[k1].r;
