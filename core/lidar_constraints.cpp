@@ -1,7 +1,6 @@
 #include "core/lidar_constraints.h"
 
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 #include <unordered_map>
 #include <utility>

@@ -17,6 +17,7 @@
 
 #include "core/estimator.h"
 #include "core/estimator_config.h"
+#include "imu/gravity.h"
 #include "solver/lie.h"
 #include "tools/bag/bag_reader.h"
 #include "tools/bag/imu_decoder.h"
@@ -215,7 +216,7 @@ constexpr double kBiasWarningSigmas = 3.0;
 std::string biasSummary(const Estimator& estimator, const KeyframeEstimate& last) {
   BiasPrior prior;
   if (!estimator.initialBiasPrior(&prior)) return "";
-  constexpr double kDegH = 180.0 / M_PI * 3600.0, kMg = 1.0 / 9.80665e-3;
+  constexpr double kDegH = 180.0 / M_PI * 3600.0, kMg = 1.0 / (1e-3 * kStandardGravity);
   const double gyro_sigmas = (last.bg - prior.bg).cwiseAbs().maxCoeff() / prior.gyro_std;
   const double accel_sigmas = (last.ba - prior.ba).cwiseAbs().maxCoeff() / prior.accel_std;
   std::ostringstream os;
@@ -233,8 +234,6 @@ std::string biasSummary(const Estimator& estimator, const KeyframeEstimate& last
   return os.str();
 }
 
-// The share of window solves that ended on a tolerance before their
-// iteration caps; a capped window has not converged (see timings.csv).
 // LM iterations (both steps) per window solve.
 double iterationsPerWindow(const std::vector<KeyframeTiming>& timings) {
   double sum = 0.0;
@@ -247,6 +246,8 @@ double iterationsPerWindow(const std::vector<KeyframeTiming>& timings) {
   return solved > 0 ? sum / solved : std::nan("");
 }
 
+// The share of window solves that ended on a tolerance before their
+// iteration caps; a capped window has not converged (see timings.csv).
 double convergedFraction(const EstimatorStatistics& st) {
   return st.solved_windows > 0 ? static_cast<double>(st.converged_windows) / st.solved_windows : std::nan("");
 }
@@ -351,7 +352,7 @@ int runRun(int argc, char** argv) {
   summary << std::setprecision(5) << "extrinsic        p_b_r [" << cal.p_b_r.transpose() << "] m, q_wxyz ["
           << cal.q_b_r.w() << " " << cal.q_b_r.x() << " " << cal.q_b_r.y() << " " << cal.q_b_r.z()
           << "]\ntime delay       " << 1e3 * cal.time_delay << " ms\n";
-  summary << biasSummary(estimator, recorder.last_keyframe);
+  if (!recorder.keyframes.empty()) summary << biasSummary(estimator, recorder.last_keyframe);
   double ext_rot_err = std::nan(""), ext_pos_err = std::nan(""), td_err = std::nan("");
   if (has_dataset && ds.hasTruth()) {
     const auto& tr = ds.truth();
