@@ -26,6 +26,7 @@ if(TARGET balins_bag)
       test_bag_python.cpp
       test_bag_fuzz.cpp
       test_bag_errors.cpp
+      test_bag_point_time.cpp
     LIBS balins_bag)
   target_compile_definitions(test_bag PRIVATE
     BALINS_BAG_WRITER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/write_test_bags.py")

@@ -201,7 +201,9 @@ TEST_CASE("PointCloud2 decoder: inconsistent layouts are errors naming the field
                                                        64, data))),
                     Contains("field 'y' has unknown datatype 9"));
   const auto no_time = cloud({{"x", 0, 7}, {"y", 4, 7}, {"z", 8, 7}}, 4, 16, 64, data);
-  CHECK_THROWS_WITH(decodePointCloud2(message(c, no_time)), Contains("no per-point time field") && Contains("kNone"));
+  PointCloud2Stats no_time_stats;
+  CHECK(decodePointCloud2(message(c, no_time), {}, &no_time_stats).points.size() == 4);  // no time-like field
+  CHECK(no_time_stats.time_field.empty());
   PointCloud2Options none;
   none.time_format = PointTimeFormat::kNone;
   const balins::LidarFrame frame = decodePointCloud2(message(c, no_time), none);

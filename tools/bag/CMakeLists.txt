@@ -11,6 +11,7 @@ add_library(balins_bag
   imu_decoder.cpp
   livox_decoder.cpp
   message_types.cpp
+  point_time_layout.cpp
   pointcloud2_decoder.cpp
   record_fields.cpp
 )
