@@ -10,7 +10,7 @@
 #   lib/cmake/balins/balinsConfig.cmake, balinsConfigVersion.cmake,
 #   balinsTargets.cmake (+ FindCHOLMOD.cmake when CHOLMOD is on)
 # Imported targets: balins::solver, balins::imu, balins::lidar, balins::core,
-# and with BALINS_WITH_YAML balins::config and balins::core_yaml. Their INTERFACE include
+# and with BALINS_WITH_YAML balins::config, balins::sensor_setup and balins::core_yaml. Their INTERFACE include
 # directory is <prefix>/include/balins, so the in-tree include style
 # ("solver/lie.h") works unchanged in a consumer.
 include(GNUInstallDirs)
@@ -45,8 +45,9 @@ foreach(_module IN LISTS _balins_modules)
   endif()
 endforeach()
 # The YAML side (only with BALINS_WITH_YAML): balins::config, the strict
-# reader (core/config/), and balins::core_yaml, EstimatorOptions <-> YAML.
-foreach(_yaml_target config core_yaml)
+# reader (core/config/), balins::sensor_setup (core/config/sensor_setup.h) and
+# balins::core_yaml, EstimatorOptions <-> YAML.
+foreach(_yaml_target config sensor_setup core_yaml)
   if(TARGET balins_${_yaml_target})
     list(APPEND _balins_installed_targets balins_${_yaml_target})
     list(APPEND _balins_installed_names ${_yaml_target})

@@ -273,7 +273,9 @@ EstimatorOptions readFrom(const config::YamlDocument& doc, const EstimatorOption
   EstimatorOptions o = base;
   Reader reader(doc.root());
   visitOptions(o, reader);
-  doc.requireAllConsumed();
+  // A `sensors:` section is a sensor setup (core/config/sensor_setup.h),
+  // read and checked by its own reader.
+  doc.requireAllConsumedExcept("sensors");
   try {
     validate(o);
   } catch (const std::invalid_argument& e) {

@@ -31,6 +31,7 @@
 //   failure:      {min_lidar_constraints, degeneracy_eigen_ratio,
 //                  max_position_correction, max_rotation_correction_deg,
 //                  max_speed, max_frame_wait}
+//   sensors:      a sensor setup (core/config/sensor_setup.h), not read here
 // Every key is optional: an absent key keeps the value of `base`. Unknown
 // keys, wrong types, bare-quaternion rotations and out-of-range values are
 // config::ConfigError naming the file, line and key path.

@@ -111,8 +111,12 @@ const std::string& YamlDocument::sourceName() const { return state_->source; }
 
 namespace {
 
+bool everyKey(const std::string&) { return true; }
+
+// keep(key) == false skips a key of this level (used at the top level only).
+template <class Keep>
 void collectUnconsumed(const DocumentState& st, const YAML::Node& map, const std::string& path,
-                       std::vector<std::string>& out) {
+                       std::vector<std::string>& out, const Keep& keep) {
   std::vector<std::string> read_here;
   for (const auto& kv : map) {
     const std::string key = kv.first.Scalar();
@@ -121,6 +125,7 @@ void collectUnconsumed(const DocumentState& st, const YAML::Node& map, const std
   for (const auto& kv : map) {
     const std::string key = kv.first.Scalar();
     const std::string full = joinPath(path, key);
+    if (!keep(key)) continue;
     if (!st.consumed.count(full)) {
       std::ostringstream os;
       os << st.source << ":" << lineOf(kv.first) << ": unknown key '" << full << "'";
@@ -134,11 +139,11 @@ void collectUnconsumed(const DocumentState& st, const YAML::Node& map, const std
     }
     const YAML::Node& value = kv.second;
     if (value.IsMap()) {
-      collectUnconsumed(st, value, full, out);
+      collectUnconsumed(st, value, full, out, everyKey);
     } else if (value.IsSequence()) {
       for (std::size_t i = 0; i < value.size(); ++i) {
         if (value[i].IsMap()) {
-          collectUnconsumed(st, value[i], full + "[" + std::to_string(i) + "]", out);
+          collectUnconsumed(st, value[i], full + "[" + std::to_string(i) + "]", out, everyKey);
         }
       }
     }
@@ -147,14 +152,25 @@ void collectUnconsumed(const DocumentState& st, const YAML::Node& map, const std
 
 }  // namespace
 
-void YamlDocument::requireAllConsumed() const {
+template <class Keep>
+void YamlDocument::requireConsumed(const Keep& keep) const {
   if (!state_->root.IsMap()) return;
   std::vector<std::string> errors;
-  collectUnconsumed(*state_, state_->root, "", errors);
+  collectUnconsumed(*state_, state_->root, "", errors, keep);
   if (errors.empty()) return;
   std::string msg = errors.front();
   for (std::size_t i = 1; i < errors.size(); ++i) msg += "\n" + errors[i];
   throw ConfigError(msg);
+}
+
+void YamlDocument::requireAllConsumed() const { requireConsumed(everyKey); }
+
+void YamlDocument::requireAllConsumedUnder(const std::string& top_level_key) const {
+  requireConsumed([&](const std::string& key) { return key == top_level_key; });
+}
+
+void YamlDocument::requireAllConsumedExcept(const std::string& top_level_key) const {
+  requireConsumed([&](const std::string& key) { return key != top_level_key; });
 }
 
 // --------------------------------------------------------------------- YamlMap

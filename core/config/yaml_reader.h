@@ -61,10 +61,18 @@ class YamlDocument {
   YamlMap root() const;
   // Throws a ConfigError listing every key that no accessor has read.
   void requireAllConsumed() const;
+  // The same for one top-level section only, or for everything but it: for
+  // a file that two readers share (an estimator config with a `sensors:`
+  // section read by the sensor-setup reader).
+  void requireAllConsumedUnder(const std::string& top_level_key) const;
+  void requireAllConsumedExcept(const std::string& top_level_key) const;
   const std::string& sourceName() const;
 
  private:
   explicit YamlDocument(std::shared_ptr<detail::DocumentState> state);
+  // Top-level keys for which keep(key) is false are not checked.
+  template <class Keep>
+  void requireConsumed(const Keep& keep) const;
   std::shared_ptr<detail::DocumentState> state_;
 };
 

@@ -18,6 +18,12 @@ if(TARGET balins_config)
   balins_add_test(test_sim_yaml_reader SOURCES test_sim_yaml_reader.cpp LIBS balins_config)
 endif()
 
+# Sensor setups (core/config/sensor_setup.h) and the presets of configs/sensors.
+if(TARGET balins_sensor_setup AND TARGET balins_core_yaml)
+  balins_add_test(test_sensor_setup SOURCES test_sensor_setup.cpp LIBS balins_sensor_setup balins_core_yaml)
+  target_compile_definitions(test_sensor_setup PRIVATE BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
 # ROS1 bag reader and decoders (tools/bag).
 if(TARGET balins_bag)
   balins_add_test(test_bag

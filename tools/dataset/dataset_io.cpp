@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/config/sensor_setup.h"
 #include "core/config/yaml_reader.h"
 
 #if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
@@ -410,30 +411,13 @@ std::vector<FrameIndexEntry> readFrameIndex(const std::string& path) {
 // ---------------------------------------------------------------- sensors.yaml
 
 namespace {
-// The number under key (required, or `fallback` when absent), checked >= 0.
+// The number under key (required), checked >= 0.
 double nonNegative(const config::YamlMap& m, const std::string& key) {
   const double value = m.getDouble(key);
   if (value < 0.0) m.fail(key, "must be >= 0, found " + formatDouble(value));
   return value;
 }
-double nonNegative(const config::YamlMap& m, const std::string& key, double fallback) {
-  return m.has(key) ? nonNegative(m, key) : fallback;
-}
 
-// The datasheet figures; the turn-on ones are optional (0: not stated), as
-// datasets written before they existed lack them.
-ImuNoiseDatasheet readNoise(const config::YamlMap& noise) {
-  ImuNoiseDatasheet d;
-  d.arw_deg_sqrt_h = nonNegative(noise, "arw_deg_sqrt_h");
-  d.vrw_m_s_sqrt_h = nonNegative(noise, "vrw_m_s_sqrt_h");
-  d.gyro_bias_std_deg_h = nonNegative(noise, "gyro_bias_std_deg_h");
-  d.accel_bias_std_mgal = nonNegative(noise, "accel_bias_std_mgal");
-  d.correlation_time_h = noise.getDouble("correlation_time_h", d.correlation_time_h);
-  if (!(d.correlation_time_h > 0.0)) noise.fail("correlation_time_h", "must be > 0");
-  d.gyro_turn_on_bias_deg_h = nonNegative(noise, "gyro_turn_on_bias_deg_h", 0.0);
-  d.accel_turn_on_bias_mg = nonNegative(noise, "accel_turn_on_bias_mg", 0.0);
-  return d;
-}
 }  // namespace
 
 void writeSensorsYaml(const std::string& path, const DatasetSensors& s) {
@@ -479,7 +463,7 @@ DatasetSensors readSensorsYaml(const std::string& path) {
     if (s.accel_unit != "m/s^2" && s.accel_unit != "g") imu.fail("accel_unit", "must be m/s^2 or g");
     s.imu_axes = imu.getString("axes", s.imu_axes);
     s.gravity = imu.getDouble("gravity", s.gravity);
-    s.imu_noise = readNoise(imu.getMap("noise"));
+    s.imu_noise = config::readImuNoiseDatasheet(imu.getMap("noise"));
     const auto lidar = root.getMap("lidar");
     s.lidar_model = lidar.getString("model");
     s.lidar_rate = lidar.getDouble("frame_rate");
