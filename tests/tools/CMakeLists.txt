@@ -24,6 +24,15 @@ if(TARGET balins_sensor_setup AND TARGET balins_core_yaml)
   target_compile_definitions(test_sensor_setup PRIVATE BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
+# `balins run` on bags of every driver layout with a sensor setup (SLOW: real runs).
+if(TARGET balins AND TARGET balins_sensor_setup)
+  balins_add_test(test_run_bags SLOW SOURCES test_run_bags.cpp LIBS balins_sensor_setup balins_dataset balins_eval)
+  target_compile_definitions(test_run_bags PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
+    BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BALINS_SETUP_BAG_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/write_setup_bags.py")
+  add_dependencies(test_run_bags balins)
+endif()
+
 # ROS1 bag reader and decoders (tools/bag).
 if(TARGET balins_bag)
   balins_add_test(test_bag

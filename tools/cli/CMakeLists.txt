@@ -14,8 +14,9 @@ target_link_libraries(balins PRIVATE balins_bag)
 target_sources(balins PRIVATE cmd_simulate.cpp)
 target_link_libraries(balins PRIVATE balins_sim)
 # The estimator (core/).
-target_sources(balins PRIVATE cmd_run.cpp)
-target_link_libraries(balins PRIVATE balins_core balins_core_yaml balins_dataset balins_dataset_feed balins_bag balins_eval)
+target_sources(balins PRIVATE cmd_run.cpp run_input.cpp run_sensors.cpp bag_feed.cpp)
+target_link_libraries(balins PRIVATE balins_core balins_core_yaml balins_sensor_setup balins_dataset balins_dataset_feed
+  balins_bag balins_eval)
 # Ablation runner, Tables IV/V/VI (tools/ablate).
 target_sources(balins PRIVATE cmd_ablate.cpp)
 target_link_libraries(balins PRIVATE balins_ablate)

@@ -19,9 +19,10 @@
 #include "core/estimator_config.h"
 #include "imu/gravity.h"
 #include "solver/lie.h"
-#include "tools/bag/bag_reader.h"
-#include "tools/bag/imu_decoder.h"
-#include "tools/bag/lidar_frame_decoder.h"
+#include "core/config/sensor_setup.h"
+#include "tools/cli/bag_feed.h"
+#include "tools/cli/run_input.h"
+#include "tools/cli/run_sensors.h"
 #include "tools/dataset/dataset.h"
 #include "tools/dataset/dataset_feed.h"
 #include "tools/eval/metrics_report.h"
@@ -33,15 +34,18 @@ namespace {
 
 const char* kRunUsage =
     "usage: balins run DATASET_DIR [--config FILE] --out RESULT_DIR [options]\n"
-    "       balins run BAG.bag --lidar-topic T --imu-topic T [--config FILE] --out RESULT_DIR [options]\n"
+    "       balins run BAG --sensors SETUP.yaml [--config FILE] --out RESULT_DIR [options]\n"
     "\n"
     "  --config FILE        estimator options (YAML, core/estimator_config.h); over the dataset's\n"
-    "                       sensors.yaml (noise, gravity, extrinsic and t_d guesses)\n"
+    "                       sensors.yaml or the sensor setup (noise, gravity, extrinsic and t_d guesses);\n"
+    "                       its `sensors:` section, if any, is a sensor setup\n"
+    "  --sensors FILE       bag input: the sensor setup (docs/sensor_setup.md; presets in configs/sensors/):\n"
+    "                       topics, message types, per-point time, accelerometer unit, extrinsic, noise\n"
     "  --model M            ba_lins (default) or ff_lins: overrides the config's `model`\n"
     "  --duration S         use only the first S seconds of IMU data\n"
-    "  --lidar-topic T      bag input: LiDAR topic (livox CustomMsg or PointCloud2)\n"
-    "  --imu-topic T        bag input: IMU topic (sensor_msgs/Imu)\n"
-    "  --accel-unit U       bag input: m/s^2 (default) or g (Livox built-in IMU)\n"
+    "  --lidar-topic T      bag input: LiDAR topic, over the setup's lidar.topic\n"
+    "  --imu-topic T        bag input: IMU topic, over the setup's imu.topic\n"
+    "  --accel-unit U       m/s^2 or g, over the setup's imu.accel_unit; on a dataset folder only its own unit\n"
     "  --quiet              no progress output\n"
     "\n"
     "RESULT_DIR receives: config.yaml (resolved options), trajectory_realtime.txt (TUM, IMU rate,\n"
@@ -64,12 +68,9 @@ void makeDirectory(const std::string& dir) {
   }
 }
 
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 struct RunArguments {
-  std::string input, config, out, model, lidar_topic, imu_topic, accel_unit = "m/s^2";
+  std::string input, out, model;
+  SensorFlags sensors;  // --sensors, --config, --lidar-topic, --imu-topic, --accel-unit
   double duration = 0.0;
   bool quiet = false;
 };
@@ -83,17 +84,19 @@ RunArguments parseArguments(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--config") {
-      a.config = value(i, "--config");
+      a.sensors.config_file = value(i, "--config");
+    } else if (arg == "--sensors") {
+      a.sensors.sensors_file = value(i, "--sensors");
     } else if (arg == "--out") {
       a.out = value(i, "--out");
     } else if (arg == "--model") {
       a.model = value(i, "--model");
     } else if (arg == "--lidar-topic") {
-      a.lidar_topic = value(i, "--lidar-topic");
+      a.sensors.lidar_topic = value(i, "--lidar-topic");
     } else if (arg == "--imu-topic") {
-      a.imu_topic = value(i, "--imu-topic");
+      a.sensors.imu_topic = value(i, "--imu-topic");
     } else if (arg == "--accel-unit") {
-      a.accel_unit = value(i, "--accel-unit");
+      a.sensors.accel_unit = value(i, "--accel-unit");
     } else if (arg == "--duration") {
       const std::string v = value(i, "--duration");
       char* end = nullptr;
@@ -112,8 +115,8 @@ RunArguments parseArguments(int argc, char** argv) {
     }
   }
   if (a.input.empty() || a.out.empty()) throw std::invalid_argument("an input and --out are required (see --help)");
-  if (a.accel_unit != "m/s^2" && a.accel_unit != "g") {
-    throw std::invalid_argument("--accel-unit must be m/s^2 or g, got '" + a.accel_unit + "'");
+  if (!a.sensors.accel_unit.empty() && a.sensors.accel_unit != "m/s^2" && a.sensors.accel_unit != "g") {
+    throw std::invalid_argument("--accel-unit must be m/s^2 or g, got '" + a.sensors.accel_unit + "'");
   }
   return a;
 }
@@ -145,39 +148,6 @@ struct RunRecorder {
 
 void progress(bool quiet, double fraction, const std::string& what) {
   if (!quiet) std::fprintf(stderr, "  [%3.0f%%] %s\n", 100.0 * fraction, what.c_str());
-}
-
-double feedBag(const RunArguments& a, Estimator& estimator) {
-  if (a.lidar_topic.empty() || a.imu_topic.empty()) {
-    throw std::invalid_argument("a bag input needs --lidar-topic and --imu-topic");
-  }
-  bag::BagReader reader(a.input);
-  bag::MessageStream stream = reader.messages({a.lidar_topic, a.imu_topic});
-  bag::ImuDecodeOptions imu_options;
-  if (a.accel_unit == "g") {
-    imu_options.accel_scale = 9.80665;
-    if (!a.quiet) std::fprintf(stderr, "  IMU acceleration read in g, scaled by 9.80665\n");
-  }
-  bag::BagMessage m;
-  double t0 = -1.0, t_last = 0.0;
-  std::size_t count = 0;
-  while (stream.next(m)) {
-    ++count;
-    if (m.connection->topic == a.imu_topic) {
-      const bag::ImuMessage im = bag::decodeImu(m, imu_options);
-      if (t0 < 0.0) t0 = im.sample.t;
-      if (a.duration > 0.0 && im.sample.t > t0 + a.duration) break;
-      estimator.addImu(im.sample);
-      t_last = im.sample.t;
-    } else {
-      estimator.addLidarFrame(bag::decodeLidarFrame(m));
-    }
-    if (!a.quiet && count % 5000 == 0) {
-      progress(false, static_cast<double>(stream.position()) / std::max<std::size_t>(stream.size(), 1),
-               std::to_string(estimator.statistics().keyframes) + " keyframes");
-    }
-  }
-  return t0 < 0.0 ? 0.0 : t_last - t0;
 }
 
 void writeCalibrationCsv(const std::string& path, const std::vector<CalibrationEstimate>& c) {
@@ -278,30 +248,39 @@ int runRun(int argc, char** argv) {
     }
   }
   const RunArguments args = parseArguments(argc, argv);
-  const bool is_bag = endsWith(args.input, ".bag");
+  const bool is_bag = detectInput(args.input) == InputKind::kRos1Bag;
 
-  // Options: defaults, then the dataset's sensors.yaml, then the config file.
+  // Options: defaults, then the dataset's sensors.yaml or the bag's sensor
+  // setup, then the config file.
   EstimatorOptions options;
   dataset::Dataset ds;
+  config::SensorSetup setup;
   bool has_dataset = false;
   if (!is_bag) {
     ds = dataset::Dataset::open(args.input);
     has_dataset = true;
+    checkFlagsForDataset(args.sensors, ds.sensors().accel_unit);
     dataset::applySensors(ds.sensors(), &options);
+  } else {
+    setup = resolveSensorSetup(args.sensors);
+    applySensorSetup(setup, &options);
   }
-  if (!args.config.empty()) options = loadEstimatorConfig(args.config, options);
+  if (!args.sensors.config_file.empty()) options = loadEstimatorConfig(args.sensors.config_file, options);
   if (!args.model.empty()) options.model = parseMeasurementModel(args.model);
   validate(options);
+  std::vector<std::string> warnings = is_bag ? defaultSensorWarnings(setup, options) : std::vector<std::string>{};
 
   makeDirectory(args.out);
   const std::string dir = args.out + "/";
   eval::writeTextFile(dir + "config.yaml", estimatorConfigToYaml(options));
+  if (is_bag) eval::writeTextFile(dir + "sensor_setup.yaml", config::sensorSetupToYaml(setup));
   if (!args.quiet) {
     std::fprintf(stderr, "run %s: model %s, window %d -> %s\n", args.input.c_str(), toString(options.model),
                  options.window_size, args.out.c_str());
     if (has_dataset) {
       for (const std::string& n : ds.notes()) std::fprintf(stderr, "  %s\n", n.c_str());
     }
+    for (const std::string& w : warnings) std::fprintf(stderr, "  WARNING %s\n", w.c_str());
   }
 
   Estimator estimator(options);
@@ -312,7 +291,8 @@ int runRun(int argc, char** argv) {
   dataset::FeedOptions feed;
   feed.duration = args.duration;
   if (!args.quiet) feed.progress = [](double fraction, const std::string& line) { progress(false, fraction, line); };
-  const double duration = is_bag ? feedBag(args, estimator) : dataset::feedDataset(ds, estimator, feed);
+  const double duration = is_bag ? feedBag(args.input, setup, {args.duration, args.quiet}, estimator, &warnings)
+                                 : dataset::feedDataset(ds, estimator, feed);
   estimator.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (!estimator.isInitialized()) {
@@ -333,7 +313,7 @@ int runRun(int argc, char** argv) {
 
   // Table V figures: state-estimation time per keyframe, equivalent FPS.
   const EstimatorStatistics& st = estimator.statistics();
-  const double lidar_rate = has_dataset ? ds.sensors().lidar_rate : 10.0;
+  const double lidar_rate = has_dataset ? ds.sensors().lidar_rate : setup.lidar.frame_rate;
   const double equivalent_fps = st.time_total > 0.0 ? duration / st.time_total * lidar_rate : 0.0;
   const double per_keyframe_ms = st.keyframes > 0 ? 1e3 * st.time_state_estimation / st.keyframes : 0.0;
   std::ostringstream summary;
@@ -353,6 +333,7 @@ int runRun(int argc, char** argv) {
           << cal.q_b_r.w() << " " << cal.q_b_r.x() << " " << cal.q_b_r.y() << " " << cal.q_b_r.z()
           << "]\ntime delay       " << 1e3 * cal.time_delay << " ms\n";
   if (!recorder.keyframes.empty()) summary << biasSummary(estimator, recorder.last_keyframe);
+  for (const std::string& w : warnings) summary << "WARNING          " << w << "\n";
   double ext_rot_err = std::nan(""), ext_pos_err = std::nan(""), td_err = std::nan("");
   if (has_dataset && ds.hasTruth()) {
     const auto& tr = ds.truth();

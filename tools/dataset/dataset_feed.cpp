@@ -11,6 +11,8 @@ void applySensors(const DatasetSensors& s, EstimatorOptions* o) {
   o->calibration.p_b_r = s.p_b_r;
   o->calibration.q_b_r = s.q_b_r;
   o->calibration.time_delay = s.time_delay;
+  // imu.csv was converted to SI in this unit: the still-period check names it.
+  o->initialization.declared_unit = parseAccelUnit(s.accel_unit);
   if (s.lidar_model.rfind("livox", 0) == 0) o->preprocess.scan_lines = std::max(o->preprocess.scan_lines, s.scan_lines);
 }
 
