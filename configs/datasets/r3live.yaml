@@ -2,9 +2,10 @@
 # at 200 Hz). Noise: the published FF-LINS config values
 # (docs/design.md, "Reference values"): arw 0.5 deg/sqrt(h), vrw 1.0 m/s/sqrt(h),
 # gyro bias 50 deg/h, accel bias 100 mGal.
-# The built-in IMU reports acceleration in g and uses FLU axes: run bags with
-#   balins run SEQ.bag --lidar-topic /livox/lidar --imu-topic /livox/imu \
-#       --accel-unit g --config configs/datasets/r3live.yaml --out results/SEQ
+# The built-in IMU reports acceleration in g and uses FLU axes; the sensor
+# setup configs/sensors/r3live.yaml says so (and names the topics):
+#   balins run SEQ.bag --sensors configs/sensors/r3live.yaml \
+#       --config configs/datasets/r3live.yaml --out results/SEQ
 # (balins finds roll and pitch from gravity, so FLU needs no conversion).
 # The paper treats the extrinsic as unknown: the guess below is identity
 # rotation and the AVIA's nominal IMU-to-LiDAR offset, refined online.

@@ -4,7 +4,7 @@
 # m/s/sqrt(h), gyro bias 50 deg/h, accel bias 50 mGal (= the imu preset
 # `robot`). The data set is private: the extrinsic guess is identity and is
 # estimated online (the paper treats it as unknown).
-#   balins run SEQ.bag --lidar-topic LIDAR --imu-topic IMU \
+#   balins run SEQ.bag --sensors YOUR_SETUP.yaml \   (docs/sensor_setup.md)
 #       --config configs/datasets/robot.yaml --out results/SEQ
 model: ba_lins
 imu:

@@ -5,7 +5,7 @@
 # Keyframe translation 0.25 m: FF-LINS's value for the head-mounted data.
 # The extrinsic is unknown (paper): identity guess, estimated online; put
 # the data set's calibration here if you have it.
-#   balins run SEQ.bag --lidar-topic LIDAR --imu-topic IMU \
+#   balins run SEQ.bag --sensors configs/sensors/whu_helmet.yaml \
 #       --config configs/datasets/whu_helmet.yaml --out results/SEQ
 model: ba_lins
 imu:
