@@ -255,3 +255,41 @@ TEST_CASE("JSON and table reports carry the metrics", "[eval][metrics][report]")
   CHECK_THAT(table, Contains("ATE (m)") && Contains("0.2500") && Contains("ARE (deg)"));
   CHECK_THAT(table, Contains("end-to-end"));
 }
+
+TEST_CASE("unaligned ARE, the alignment's rotation and the end drift from the first pose", "[eval][metrics]") {
+  // Ground truth: an L (x then y), identity attitude. The estimate is the
+  // ground truth turned 3 deg about z around its first pose, with its
+  // attitude turned too (a yaw error at the start that the run kept).
+  Trajectory gt, est;
+  const Eigen::Vector3d corner[] = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {2, 1, 0}, {2, 2, 0}};
+  for (int k = 0; k < 5; ++k) {
+    gt.push_back(pose(k, corner[k]));
+    est.push_back(pose(k, rotZ(3) * corner[k], rotZ(3)));
+  }
+  const EvaluationResult r = evaluateTrajectory(gt, est);
+  // The SE(3) fit undoes the 3 deg exactly: aligned ARE 0, the fit's rotation 3 deg.
+  CHECK(r.alignment_rotation_deg == Approx(3.0).margin(1e-9));
+  CHECK(r.are_deg.rmse == Approx(0.0).margin(1e-9));
+  CHECK(r.are_unaligned_deg.rmse == Approx(3.0).margin(1e-9));
+  // Moved onto the first ground-truth pose (attitude included) it is the ground truth: no drift.
+  CHECK(r.end_drift_first_pose_m == Approx(0.0).margin(1e-12));
+
+  // A position drift of 0.1 m along x per pose, attitude exact: the end
+  // drift is 4 x 0.1 = 0.4 m whatever the fit does, ARE 0 unaligned.
+  Trajectory drift;
+  for (int k = 0; k < 5; ++k) drift.push_back(pose(k, corner[k] + Eigen::Vector3d(0.1 * k, 0, 0)));
+  const EvaluationResult d = evaluateTrajectory(gt, drift);
+  CHECK(d.end_drift_first_pose_m == Approx(0.4).epsilon(1e-12));
+  CHECK(d.are_unaligned_deg.rmse == Approx(0.0).margin(1e-12));
+}
+
+TEST_CASE("metrics JSON: statistics without any sample are null, not zero", "[eval][metrics]") {
+  // 4 m of path: no 50 m RPE segment.
+  const EvaluationResult r = evaluateTrajectory(lineGroundTruth(), lineGroundTruth());
+  REQUIRE(r.rpe_translation_pct.count == 0);
+  const std::string json = evaluationToJson(r);
+  CHECK_THAT(json, Contains("\"rpe_translation_pct\": {\"count\": 0, \"rmse\": null, \"mean\": null"));
+  CHECK_THAT(json, Contains("\"are_unaligned_deg\": {\"count\": 4, \"rmse\": 0"));
+  CHECK_THAT(json, Contains("\"alignment_rotation_deg\": 0"));
+  CHECK_THAT(json, Contains("\"end_drift_first_pose_m\": 0"));
+}

@@ -18,6 +18,7 @@
 
 #include "core/config/sensor_setup.h"
 #include "tools/dataset/dataset_io.h"
+#include "tools/eval/json_value.h"
 #include "tools/eval/metrics_report.h"
 #include "tools/eval/trajectory_metrics.h"
 #include "tools/eval/tum_trajectory.h"
@@ -148,6 +149,21 @@ TEST_CASE("run bags: driver layouts, no time field, wrong units, input detection
       CHECK(std::stod(m[2]) <= 3.0);
       CHECK_THAT(err, !Contains("initialization never finished"));
     }
+  }
+  SECTION("metrics of a 4 m run: RPE null, ARE aligned and unaligned with the fit's rotation in summary.txt") {
+    const eval::JsonValue metrics = eval::JsonValue::parseFile(kDir + "/dataset_run/metrics.json");
+    const eval::JsonValue& rpe = metrics.at("rpe_translation_pct", "metrics.json");
+    CHECK(rpe.at("count", "rpe").asNumber("count") == 0);
+    CHECK(rpe.at("rmse", "rpe").isNull());
+    CHECK(rpe.at("mean", "rpe").isNull());
+    const double fit_rotation = metrics.at("alignment_rotation_deg", "metrics.json").asNumber("alignment_rotation_deg");
+    const double unaligned = metrics.at("are_unaligned_deg", "metrics.json").at("rmse", "are").asNumber("rmse");
+    const std::string summary = readText(kDir + "/dataset_run/summary.txt");
+    CHECK_THAT(summary, Contains("SE(3)-aligned RMSE"));
+    std::smatch m;
+    REQUIRE(std::regex_search(summary, m, std::regex("real-time ARE ([0-9.]+) deg .*rotates the estimate by ([0-9.]+) deg")));
+    CHECK(std::stod(m[1]) == Approx(unaligned).margin(1e-4));  // printed with 4 decimals
+    CHECK(std::stod(m[2]) == Approx(fit_rotation).margin(1e-4));
   }
   SECTION("inputs detected by content; flags a dataset folder cannot honour are refused") {
     const std::string out = kDir + "/run_input";

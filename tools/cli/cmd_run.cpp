@@ -231,6 +231,17 @@ std::string convergenceSummary(const EstimatorStatistics& st, const std::vector<
   return os.str();
 }
 
+// What the SE(3) fit did to the real-time trajectory: on a short path its
+// rotation can exceed the estimate's own attitude error, which the
+// unaligned ARE then shows.
+std::string alignmentSummary(const eval::EvaluationResult& rt) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(4) << "unaligned        real-time ARE " << rt.are_unaligned_deg.rmse
+     << " deg (RMSE); the SE(3) fit rotates the estimate by " << rt.alignment_rotation_deg << " deg and moves it by "
+     << rt.alignment.t.norm() << " m; end drift from the first pose " << rt.end_drift_first_pose_m << " m\n";
+  return os.str();
+}
+
 std::string jsonNumber(double v) {
   if (!std::isfinite(v)) return "null";
   std::ostringstream os;
@@ -359,7 +370,8 @@ int runRun(int argc, char** argv) {
       kf_are = kf.are_deg.rmse;
     }
     summary << std::setprecision(4) << "ATE / ARE        real-time " << ate << " m / " << are << " deg; keyframes "
-            << kf_ate << " m / " << kf_are << " deg (SE(3)-aligned RMSE)\n";
+            << kf_ate << " m / " << kf_are << " deg (SE(3)-aligned RMSE)\n"
+            << alignmentSummary(rt);
   }
   eval::writeTextFile(dir + "summary.txt", summary.str());
   std::ostringstream run;

@@ -19,7 +19,12 @@ std::string jsonNumber(double value) {
   return std::string(buffer, result.ptr);
 }
 
+// No error at all (count 0) is written as null, never as a zero error.
 std::string jsonStatistics(const ErrorStatistics& s) {
+  if (s.count == 0) {
+    return "{\"count\": 0, \"rmse\": null, \"mean\": null, \"median\": null, \"std\": null, \"min\": null, "
+           "\"max\": null}";
+  }
   std::ostringstream out;
   out << "{\"count\": " << s.count << ", \"rmse\": " << jsonNumber(s.rmse)
       << ", \"mean\": " << jsonNumber(s.mean) << ", \"median\": " << jsonNumber(s.median)
@@ -53,10 +58,9 @@ std::string formatEvaluationTable(const EvaluationResult& r) {
   std::snprintf(line, sizeof(line), "matched span: %.2f s, ground-truth path %.2f m\n",
                 r.matched_duration, r.gt_path_length);
   out << line;
-  const double angle = rotationAngleDeg(Eigen::Quaterniond(r.alignment.R));
   std::snprintf(line, sizeof(line),
                 "alignment %s: rotation %.4f deg, translation [%.4f %.4f %.4f] m, scale %.6f%s\n",
-                alignmentModeName(r.options.alignment), angle, r.alignment.t.x(), r.alignment.t.y(),
+                alignmentModeName(r.options.alignment), r.alignment_rotation_deg, r.alignment.t.x(), r.alignment.t.y(),
                 r.alignment.t.z(), r.alignment.scale,
                 r.alignment.degenerate ? " (DEGENERATE: collinear positions, attitude alignment arbitrary)"
                                        : "");
@@ -64,6 +68,7 @@ std::string formatEvaluationTable(const EvaluationResult& r) {
   out << "  metric             rmse       mean     median        std        min        max\n";
   out << statisticsRow("ATE (m)", r.ate_m);
   out << statisticsRow("ARE (deg)", r.are_deg);
+  out << statisticsRow("ARE unaligned", r.are_unaligned_deg);
   out << "\n  RPE (KITTI-style)  segments  trans mean (%)  rot mean (deg/100m)\n";
   for (const auto& s : r.rpe) {
     std::snprintf(line, sizeof(line), "  %8.0f m %15zu  %14s  %19s\n", s.segment_length,
@@ -80,8 +85,9 @@ std::string formatEvaluationTable(const EvaluationResult& r) {
                     : "-");
   out << line << "\n";
   std::snprintf(line, sizeof(line),
-                "end-to-end error |p_end - p_start|: estimate %.4f m (ground truth %.4f m)\n",
-                r.end_to_end_m, r.gt_end_to_end_m);
+                "end-to-end error |p_end - p_start|: estimate %.4f m (ground truth %.4f m)\n"
+                "end drift from the first pose (estimate moved onto the ground truth's first pose): %.4f m\n",
+                r.end_to_end_m, r.gt_end_to_end_m, r.end_drift_first_pose_m);
   out << line;
   return out.str();
 }
@@ -110,8 +116,11 @@ std::string evaluationToJson(const EvaluationResult& r) {
   out << "], \"t\": [" << jsonNumber(r.alignment.t.x()) << ", " << jsonNumber(r.alignment.t.y())
       << ", " << jsonNumber(r.alignment.t.z()) << "], \"scale\": " << jsonNumber(r.alignment.scale)
       << ", \"degenerate\": " << (r.alignment.degenerate ? "true" : "false") << "},\n";
+  out << "  \"alignment_rotation_deg\": " << jsonNumber(r.alignment_rotation_deg) << ",\n";
   out << "  \"ate_m\": " << jsonStatistics(r.ate_m) << ",\n";
   out << "  \"are_deg\": " << jsonStatistics(r.are_deg) << ",\n";
+  out << "  \"are_unaligned_deg\": " << jsonStatistics(r.are_unaligned_deg) << ",\n";
+  out << "  \"end_drift_first_pose_m\": " << jsonNumber(r.end_drift_first_pose_m) << ",\n";
   out << "  \"rpe\": [";
   for (std::size_t i = 0; i < r.rpe.size(); ++i) {
     out << (i ? ",\n" : "\n") << "    {\"segment_length_m\": " << jsonNumber(r.rpe[i].segment_length)

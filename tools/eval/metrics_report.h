@@ -39,8 +39,12 @@ std::string formatSummaryTable(const TrajectorySummary& summary);
 //   gt_poses, est_poses, matched_poses, max_dt_s, max_matched_dt_s,
 //   matched_duration_s, gt_path_length_m, alignment ("se3"|"sim3"|"none"),
 //   alignment_transform {R (row-major 9), t (3), scale, degenerate},
-//   ate_m, are_deg, rpe_translation_pct, rpe_rotation_deg_per_100m
-//     (each {count, rmse, mean, median, std, min, max}),
+//   alignment_rotation_deg (the angle of R),
+//   ate_m, are_deg (after the alignment), are_unaligned_deg (before it),
+//   rpe_translation_pct, rpe_rotation_deg_per_100m
+//     (each {count, rmse, mean, median, std, min, max}; with count 0 the
+//     numbers are null),
+//   end_drift_first_pose_m (EvaluationResult::end_drift_first_pose_m),
 //   rpe: [{segment_length_m, translation_pct {...}, rotation_deg_per_100m {...}}],
 //   end_to_end_m, gt_end_to_end_m.
 // Numbers are shortest round-trip decimals; a non-finite number would be

@@ -133,6 +133,27 @@ TrajectorySummary summarizeTrajectory(const Trajectory& trajectory) {
   return s;
 }
 
+namespace {
+
+ErrorStatistics unalignedAre(const Trajectory& gt, const Trajectory& est, const std::vector<PoseMatch>& matches) {
+  std::vector<double> errors;
+  errors.reserve(matches.size());
+  for (const auto& m : matches) errors.push_back(rotationAngleDeg(gt[m.gt_index].q_w_b.conjugate() * est[m.est_index].q_w_b));
+  return computeStatistics(std::move(errors));
+}
+
+// T_gt0 T_est0^-1 applied to the last matched estimate, against the last ground truth.
+double firstPoseEndDrift(const Trajectory& gt, const Trajectory& est, const std::vector<PoseMatch>& matches) {
+  const StampedPose& g0 = gt[matches.front().gt_index];
+  const StampedPose& e0 = est[matches.front().est_index];
+  const StampedPose& g1 = gt[matches.back().gt_index];
+  const StampedPose& e1 = est[matches.back().est_index];
+  const Eigen::Quaterniond R = g0.q_w_b * e0.q_w_b.conjugate();
+  return (R * (e1.p_w_b - e0.p_w_b) + g0.p_w_b - g1.p_w_b).norm();
+}
+
+}  // namespace
+
 EvaluationResult evaluateTrajectory(const Trajectory& gt, const Trajectory& est,
                                     const EvaluationOptions& options) {
   checkOptions(options);
@@ -188,6 +209,9 @@ EvaluationResult evaluateTrajectory(const Trajectory& gt, const Trajectory& est,
   }
   result.ate_m = computeStatistics(std::move(translation_errors));
   result.are_deg = computeStatistics(std::move(rotation_errors));
+  result.are_unaligned_deg = unalignedAre(gt, est, matches);
+  result.alignment_rotation_deg = rotationAngleDeg(Eigen::Quaterniond(result.alignment.R));
+  result.end_drift_first_pose_m = firstPoseEndDrift(gt, est, matches);
   result.gt_path_length = summarizeTrajectory(result.gt_matched).path_length;
   computeRpe(result.gt_matched, est_matched, options, result);
   return result;

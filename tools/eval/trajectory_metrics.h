@@ -50,7 +50,8 @@ struct EvaluationOptions {
 };
 
 // Statistics of a set of non-negative errors (like evo's: rmse, mean,
-// median, std (population), min, max). All zero when count == 0.
+// median, std (population), min, max). All zero when count == 0 (the JSON
+// writes them as null: no segment is not a zero error).
 struct ErrorStatistics {
   std::size_t count = 0;
   double rmse = 0.0;
@@ -88,6 +89,15 @@ struct EvaluationResult {
   SimilarityTransform alignment;    // identity for AlignmentMode::kNone
   ErrorStatistics ate_m;
   ErrorStatistics are_deg;
+  // ARE of the estimate as it is, without the alignment's rotation. On a
+  // short path the position fit may rotate the estimate by more than its
+  // own attitude error, and then are_deg mostly measures the fit.
+  ErrorStatistics are_unaligned_deg;
+  double alignment_rotation_deg = 0.0;  // angle of alignment.R
+  // |p_end - p_gt,end| after moving the estimate so that its first matched
+  // pose is the ground truth's (position and attitude): the drift a user of
+  // the real-time output sees at the end, with no fit over the whole run.
+  double end_drift_first_pose_m = 0.0;
   std::vector<RpeStatistics> rpe;   // one per segment length (count 0 if too short)
   ErrorStatistics rpe_translation_pct;     // over all segments of all lengths
   ErrorStatistics rpe_rotation_deg_per_100m;
