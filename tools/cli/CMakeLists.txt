@@ -4,6 +4,15 @@ add_executable(balins
 )
 target_include_directories(balins PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(balins PRIVATE balins_warnings)
+# `balins --version`: the project version and the git commit of the build.
+add_custom_target(balins_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/git_commit.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/BalinsGitCommit.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/git_commit.h
+  COMMENT "balins --version: git commit")
+add_dependencies(balins balins_git_commit)
+target_include_directories(balins PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_definitions(balins PRIVATE BALINS_VERSION="${PROJECT_VERSION}")
 # Evaluation and plots (tools/eval).
 target_sources(balins PRIVATE cmd_eval.cpp cmd_plot.cpp)
 target_link_libraries(balins PRIVATE balins_eval)

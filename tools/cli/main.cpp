@@ -3,6 +3,7 @@
 #include <cstring>
 #include <exception>
 
+#include "git_commit.h"  // generated at build time (cmake/BalinsGitCommit.cmake)
 #include "tools/cli/commands.h"
 
 namespace balins::cli {
@@ -27,7 +28,8 @@ const Command kCommands[] = {
 namespace {
 
 void printUsage() {
-  std::printf("usage: balins <command> [options]   (balins <command> --help for details)\n\ncommands:\n");
+  std::printf("usage: balins <command> [options]   (balins <command> --help for details)\n"
+              "       balins --version\n\ncommands:\n");
   for (const auto& c : balins::cli::kCommands) {
     if (c.name) std::printf("  %-10s %s\n", c.name, c.summary);
   }
@@ -39,6 +41,10 @@ int main(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     printUsage();
     return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version") || !std::strcmp(argv[1], "version")) {
+    std::printf("balins %s (git %s)\n", BALINS_VERSION, BALINS_GIT_COMMIT);
+    return 0;
   }
   for (const auto& c : balins::cli::kCommands) {
     if (c.name && !std::strcmp(argv[1], c.name)) {
