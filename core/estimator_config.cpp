@@ -114,6 +114,7 @@ void visitOptimizationSection(EstimatorOptions& o, Visitor& v) {
   v.real("huber_delta", p.huber_delta);
   v.integer("num_threads", p.num_threads);
   v.real("min_cost_change", p.min_cost_change);
+  v.real("initial_lambda", p.initial_lambda);
   v.real("exact_robust_curvature_below", p.exact_robust_curvature_below);
   v.boolean("first_estimate_jacobians", p.first_estimate_jacobians);
   v.boolean("subtract_remeasured_planes", p.subtract_remeasured_planes);

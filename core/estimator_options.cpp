@@ -80,6 +80,7 @@ void validate(const EstimatorOptions& o) {
   require(positive(o.optimization.outlier_chi2), "optimization.outlier_chi2", "must be > 0");
   require(positive(o.optimization.huber_delta), "optimization.huber_delta", "must be > 0");
   require(nonNegative(o.optimization.min_cost_change), "optimization.min_cost_change", "must be >= 0");
+  require(positive(o.optimization.initial_lambda), "optimization.initial_lambda", "must be > 0");
   require(nonNegative(o.optimization.exact_robust_curvature_below) && o.optimization.exact_robust_curvature_below < 1.0,
           "optimization.exact_robust_curvature_below", "must be in [0, 1)");
   require(nonNegative(o.deskew_pose_step) && o.deskew_pose_step <= 0.05, "lidar.deskew_pose_step",

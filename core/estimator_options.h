@@ -129,11 +129,24 @@ struct OptimizationOptions {
   double huber_delta = 1.0;     // Huber threshold on the whitened LiDAR residual
   // Each LM step stops once a trial step changes the cost by less than
   // this (cost units: 1/2 chi^2 of the whitened residuals), i.e. once the
-  // estimate moves by less than about sqrt(2 x 0.001) = 0.045 of its
-  // standard deviation per iteration: far below its uncertainty (relative
-  // 1e-6 as well, Ceres's default, for large costs). The iteration counts
-  // above are caps; a step that reaches them has not converged.
-  double min_cost_change = 1e-3;
+  // estimate moves by less than about sqrt(2 x 0.01) = 0.14 of its
+  // standard deviation per iteration: well below its uncertainty (relative
+  // 1e-6 as well, Ceres's default, for large costs). Under Huber's
+  // first-order weights the steps shrink only geometrically (about 0.4x
+  // per iteration on BA-LINS windows, whose whitened residuals reach the
+  // loss's outer zone), so 1e-3 took another three iterations for moves of
+  // a few hundredths of a std. The iteration counts above are caps; a step
+  // that reaches them has not converged.
+  double min_cost_change = 0.01;
+  // LM's first damping factor (SolverOptions::initial_lambda). A window
+  // starts from the last solution and the INS prediction of the newest
+  // keyframe, where Gauss-Newton steps are good from the first iteration
+  // (gain ratio near 1). Ceres's 1e-4 there damps the weakly observed
+  // directions (velocity, biases, calibration) for several iterations, as
+  // lambda H_ii of the strongly observed coordinates they couple to dwarfs
+  // their curvature, and lambda falls only 3x per step; LM raises it again
+  // on a step that fails.
+  double initial_lambda = 1e-7;
   // Curvature of residuals in the robust loss's outer zone: the exact
   // Triggs correction from the iteration whose step lowered the cost by
   // less than this fraction (solver/levenberg_marquardt.h

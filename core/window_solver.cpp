@@ -38,6 +38,7 @@ SolverOptions windowSolverOptions(const EstimatorOptions& o) {
   so.function_tolerance_absolute = o.optimization.min_cost_change;
   so.exact_robust_curvature_below = o.optimization.exact_robust_curvature_below;
   so.linear_solver = LinearSolverType::kDense;
+  so.initial_lambda = o.optimization.initial_lambda;
   return so;
 }
 
