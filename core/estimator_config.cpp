@@ -128,6 +128,7 @@ void visitCalibrationSection(EstimatorOptions& o, Visitor& v) {
   v.boolean("estimate_extrinsic", c.estimate_extrinsic);
   v.boolean("estimate_time_delay", c.estimate_time_delay);
   v.boolean("hold_until_window_full", c.hold_until_window_full);
+  v.boolean("marginalize_waiting", c.marginalize_waiting);
   v.real("td_min_speed", c.td_min_speed);
   v.real("td_reset_threshold", c.td_reset_threshold);
   v.real("extrinsic_prior_position_std", c.extrinsic_prior_position_std);

@@ -61,6 +61,17 @@ struct CalibrationOptions {
   // td_reset_threshold.
   bool hold_until_window_full = true;
   double td_min_speed = 1.0;         // m/s
+  // A block that waits on those rules is a constant of the solve and of the
+  // marginalization (false), or a variable that the solve holds and the
+  // marginalization keeps, with its correlation to the states (true:
+  // FF-LINS's marginalization, which linearizes every factor in the
+  // calibration). As a constant, the kept states take up a wrong guess (a
+  // t_d 5 ms off moves every kept pose by 5 ms of motion) and the prior
+  // holds them there once the block is released: BA-LINS's t_d then
+  // converges slowly. Measured (docs/measurements.md, "Online
+  // calibration"): true halves the ATE of square_handheld_01 and makes
+  // campus_handheld_imu_01 diverge in its degenerate stretch, so false.
+  bool marginalize_waiting = false;
   double td_reset_threshold = 0.2;   // s
   double extrinsic_prior_position_std = 0.1;  // m, prior about the initial guess (FF-LINS)
   double extrinsic_prior_rotation_std_deg = 1.0;  // deg (FF-LINS)

@@ -58,8 +58,8 @@ CalibrationEstimate SlidingWindow::calibration(double t) const {
   c.p_b_r = posePosition(extrinsic_->values());
   c.q_b_r = Eigen::Quaterniond(poseRotation(extrinsic_->values())).normalized();
   c.time_delay = timeDelayValue();
-  c.extrinsic_free = !extrinsic_->isFixed();
-  c.time_delay_free = !time_delay_->isFixed();
+  c.extrinsic_free = extrinsic_allowed_;
+  c.time_delay_free = time_delay_allowed_;
   return c;
 }
 
@@ -226,56 +226,127 @@ void SlidingWindow::removePlanes(const std::vector<bool>& remove) {
   lidar_factor_refs_ = std::move(refs);
 }
 
+// A block that waits (window not full, no LiDAR, t_d below td_min_speed)
+// is fixed, or with marginalize_waiting a variable held by
+// holdUnobservedCalibration(), so that the marginalization keeps its
+// correlation with the states.
 void SlidingWindow::updateCalibrationGating() {
   const CalibrationOptions& c = options_.calibration;
   const bool allowed = !c.hold_until_window_full || isOverfull();
   const bool have_lidar = !lidar_factor_ids_.empty();
-  extrinsic_->setFixed(!(c.estimate_extrinsic && allowed && have_lidar));
+  extrinsic_allowed_ = c.estimate_extrinsic && allowed && have_lidar;
   const double speed = Eigen::Map<const Eigen::Vector3d>(newest().speedbias->values()).norm();
-  time_delay_->setFixed(!(c.estimate_time_delay && allowed && have_lidar && speed >= c.td_min_speed));
+  time_delay_allowed_ = c.estimate_time_delay && allowed && have_lidar && speed >= c.td_min_speed;
+  extrinsic_->setFixed(!(c.marginalize_waiting ? c.estimate_extrinsic : extrinsic_allowed_));
+  time_delay_->setFixed(!(c.marginalize_waiting ? c.estimate_time_delay : time_delay_allowed_));
 }
 
 // ---------------------------------------------------------------- observability
 
+namespace {
+
+// A non-fixed calibration block, its guess's tangent stds, and whether the
+// gating lets this solve estimate it.
+struct GatedBlock {
+  ParameterBlock* block;
+  std::vector<double> stds;
+  bool allowed;
+};
+
+int stackedSize(const std::vector<GatedBlock>& gated, bool allowed_only) {
+  int n = 0;
+  for (const GatedBlock& g : gated) {
+    if (g.allowed || !allowed_only) n += static_cast<int>(g.stds.size());
+  }
+  return n;
+}
+
+// Rows over the stacked tangent of all gated blocks, in guess sigmas: every
+// direction of the waiting blocks, and allowed_rows (over the stacked
+// tangent of the allowed blocks) in the allowed blocks' columns.
+Eigen::MatrixXd heldRows(const std::vector<GatedBlock>& gated, const Eigen::MatrixXd& allowed_rows) {
+  const int waiting = stackedSize(gated, false) - stackedSize(gated, true);
+  Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(waiting + allowed_rows.rows(), stackedSize(gated, false));
+  int row = 0, column = 0, allowed_column = 0;
+  for (const GatedBlock& g : gated) {
+    const int n = static_cast<int>(g.stds.size());
+    if (g.allowed) {
+      rows.block(waiting, column, allowed_rows.rows(), n) = allowed_rows.middleCols(allowed_column, n);
+      allowed_column += n;
+    } else {
+      for (int k = 0; k < n; ++k) rows(row++, column + k) = 1.0 / g.stds[static_cast<std::size_t>(k)];
+    }
+    column += n;
+  }
+  return rows;
+}
+
+// r = (rows (x [-] x_now)) / 1e-4: held to 1e-4 guess sigmas (10 um,
+// 1e-4 deg, 1 us at the defaults), far below anything the solve could move
+// them by.
+std::shared_ptr<MarginalizationPrior> holdFactor(const std::vector<GatedBlock>& gated, const Eigen::MatrixXd& rows) {
+  constexpr double kHoldWeight = 1e4;
+  std::vector<const ParameterBlock*> blocks;
+  std::vector<double> x_now;
+  for (const GatedBlock& g : gated) {
+    blocks.push_back(g.block);
+    x_now.insert(x_now.end(), g.block->values(), g.block->values() + g.block->ambientSize());
+  }
+  return std::make_shared<MarginalizationPrior>(
+      blocks, Eigen::Map<const Eigen::VectorXd>(x_now.data(), static_cast<Eigen::Index>(x_now.size())),
+      Eigen::MatrixXd(kHoldWeight * rows), Eigen::VectorXd::Zero(rows.rows()), 0.0);
+}
+
+}  // namespace
+
+// A block that waits is held in every direction; an allowed one along the
+// directions the window's data do not observe. The evidence for the allowed
+// blocks has the waiting ones optimized out with the states, so a direction
+// that trades off against a t_d still to be estimated is held too.
 int SlidingWindow::holdUnobservedCalibration() {
   releaseCalibrationHold();
   const CalibrationOptions& c = options_.calibration;
-  std::vector<ParameterBlock*> free_blocks;
-  std::vector<double> stds;
+  std::vector<GatedBlock> gated;
   if (!extrinsic_->isFixed()) {
-    free_blocks.push_back(extrinsic_.get());
-    stds.insert(stds.end(), 3, c.extrinsic_prior_position_std);
+    std::vector<double> stds(3, c.extrinsic_prior_position_std);
     stds.insert(stds.end(), 3, c.extrinsic_prior_rotation_std_deg * kDegToRad);
+    gated.push_back({extrinsic_.get(), stds, extrinsic_allowed_});
   }
-  if (!time_delay_->isFixed()) {
-    free_blocks.push_back(time_delay_.get());
-    stds.push_back(c.time_delay_guess_std);
+  if (!time_delay_->isFixed()) gated.push_back({time_delay_.get(), {c.time_delay_guess_std}, time_delay_allowed_});
+  std::vector<const ParameterBlock*> targets;
+  std::vector<double> target_stds;
+  for (const GatedBlock& g : gated) {
+    if (!g.allowed) continue;
+    targets.push_back(g.block);
+    target_stds.insert(target_stds.end(), g.stds.begin(), g.stds.end());
   }
-  if (free_blocks.empty() || lidar_factor_ids_.empty() || !(c.min_information_ratio > 0.0)) return 0;
+  const Eigen::MatrixXd rows = heldRows(
+      gated, unobservedRows(targets, Eigen::Map<const Eigen::VectorXd>(target_stds.data(),
+                                                                        static_cast<Eigen::Index>(target_stds.size()))));
+  if (rows.rows() == 0) return 0;
+  std::vector<ParameterBlock*> blocks;
+  for (const GatedBlock& g : gated) blocks.push_back(g.block);
+  calibration_hold_id_ = problem_.addFactor(holdFactor(gated, rows), blocks);
+  has_calibration_hold_ = true;
+  return static_cast<int>(rows.rows());
+}
+
+// Rows (guess sigmas, over the targets' stacked tangent) of the directions
+// the window's own LiDAR and preintegration factors do not observe; none
+// when the test is off, nothing is targeted or no LiDAR factor exists.
+Eigen::MatrixXd SlidingWindow::unobservedRows(const std::vector<const ParameterBlock*>& targets,
+                                              const Eigen::VectorXd& stds) const {
+  const CalibrationOptions& c = options_.calibration;
+  if (targets.empty() || lidar_factor_ids_.empty() || !(c.min_information_ratio > 0.0)) {
+    return Eigen::MatrixXd(0, stds.size());
+  }
   std::vector<FactorId> measurements = lidar_factor_ids_;
   for (const WindowKeyframe& k : keyframes_) {
     if (k.imu_factor) measurements.push_back(k.imu_factor_id);
   }
-  const std::vector<const ParameterBlock*> targets(free_blocks.begin(), free_blocks.end());
   CalibrationEvidence evidence;
-  if (!calibrationEvidence(problem_, measurements, targets, &evidence)) return 0;
-  const Eigen::MatrixXd rows =
-      heldDirectionRows(evidence, Eigen::Map<const Eigen::VectorXd>(stds.data(), static_cast<Eigen::Index>(stds.size())),
-                        {c.min_information_ratio, c.correction_chi2});
-  if (rows.rows() == 0) return 0;
-  // r = (rows (x [-] x_now)) / 1e-4: held to 1e-4 guess sigmas (10 um,
-  // 1e-4 deg, 1 us at the defaults), far below anything the solve could
-  // move them by.
-  constexpr double kHoldWeight = 1e4;
-  std::vector<double> x_now;
-  for (const ParameterBlock* b : free_blocks) x_now.insert(x_now.end(), b->values(), b->values() + b->ambientSize());
-  auto hold = std::make_shared<MarginalizationPrior>(targets,
-                                                     Eigen::Map<const Eigen::VectorXd>(x_now.data(), static_cast<Eigen::Index>(x_now.size())),
-                                                     Eigen::MatrixXd(kHoldWeight * rows),
-                                                     Eigen::VectorXd::Zero(rows.rows()), 0.0);
-  calibration_hold_id_ = problem_.addFactor(std::move(hold), free_blocks);
-  has_calibration_hold_ = true;
-  return static_cast<int>(rows.rows());
+  if (!calibrationEvidence(problem_, measurements, targets, &evidence)) return Eigen::MatrixXd(0, stds.size());
+  return heldDirectionRows(evidence, stds, {c.min_information_ratio, c.correction_chi2});
 }
 
 void SlidingWindow::releaseCalibrationHold() {

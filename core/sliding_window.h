@@ -104,17 +104,20 @@ class SlidingWindow {
   // many factors went.
   int cullLidarFactors(double chi2);
 
-  // Calibration gating (CalibrationOptions): the extrinsic and t_d are free
-  // only when estimated at all, the window is full (hold_until_window_full)
-  // and LiDAR factors exist; t_d also needs the newest speed >= td_min_speed.
+  // Calibration gating (CalibrationOptions): the extrinsic and t_d are
+  // estimated in a solve only when estimated at all, the window is full
+  // (hold_until_window_full) and LiDAR factors exist; t_d also needs the
+  // newest speed >= td_min_speed. A block that waits is fixed, or with
+  // marginalize_waiting a variable held by holdUnobservedCalibration().
   void updateCalibrationGating();
 
-  // Holds, for one solve, the directions of the free calibration blocks
-  // (extrinsic, t_d) that the window's data do not observe better than the
-  // guess is known (CalibrationOptions::min_information_ratio,
+  // Holds, for one solve, every direction of a calibration block that waits
+  // (updateCalibrationGating()), and the directions of the allowed ones that
+  // the window's data do not observe better than the guess is known
+  // (CalibrationOptions::min_information_ratio,
   // core/calibration_observability.h): a linear prior of negligible std
   // about the current value along them. Returns how many are held (0 when
-  // both are fixed, the test is off, or all are observed).
+  // both are fixed, or all are allowed and observed or the test is off).
   int holdUnobservedCalibration();
   // Removes that hold (before marginalization: it is no evidence).
   void releaseCalibrationHold();
@@ -155,11 +158,14 @@ class SlidingWindow {
   std::vector<LidarFactorRef> lidar_factor_refs_;
   std::vector<std::shared_ptr<ParameterBlock>> planes_;
   void removePlanes(const std::vector<bool>& remove);
+  Eigen::MatrixXd unobservedRows(const std::vector<const ParameterBlock*>& targets, const Eigen::VectorXd& stds) const;
   FactorId bias_bound_id_ = 0;
   bool has_bias_bound_ = false;
   FactorId extrinsic_prior_id_ = 0;
   FactorId calibration_hold_id_ = 0;
   bool has_calibration_hold_ = false;
+  bool extrinsic_allowed_ = false;   // updateCalibrationGating()
+  bool time_delay_allowed_ = false;
 };
 
 }  // namespace balins

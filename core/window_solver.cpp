@@ -72,7 +72,10 @@ WindowSolveOutcome WindowSolver::solve(SlidingWindow& window) {
   if (o.cull_outliers && !failed) {
     timed(&outcome.outlier_culling, [&] {
       outcome.culled_factors = window.cullLidarFactors(o.outlier_chi2);
-      if (window.numLidarFactors() == 0) window.updateCalibrationGating();
+      if (window.numLidarFactors() == 0) {
+        window.updateCalibrationGating();
+        outcome.held_calibration_directions = window.holdUnobservedCalibration();
+      }
     });
   }
   if (!failed) {

@@ -222,54 +222,99 @@ TEST_CASE("a rejected solve restores the window and reports why", "[core][window
   CHECK(w.numLidarFactors() == 0);
   CHECK(w.extrinsic()->isFixed());
   CHECK(w.timeDelay()->isFixed());
+  CHECK_FALSE(w.calibration(0.0).extrinsic_free);
 }
 
+// A block that waits is fixed (the default), or with marginalize_waiting a
+// variable held by the solve; a block not estimated at all is always fixed.
 TEST_CASE("calibration gating holds until the window is full and t_d below the speed threshold", "[core][window]") {
   EstimatorOptions o = fixtureOptions(MeasurementModel::kFfLins);
   o.window_size = 4;
   o.calibration.estimate_extrinsic = true;
   o.calibration.estimate_time_delay = true;
-  SECTION("held before the window is full, free once it is, held without LiDAR factors") {
-    test::WindowFixture fx(o);  // 1.2 m/s >= td_min_speed (1 m/s)
-    fx.addKeyframes(4);
-    SlidingWindow& w = fx.window();
-    WindowSolver(fx.options()).solve(w);
-    CHECK(w.numLidarFactors() > 0);
-    CHECK(w.extrinsic()->isFixed());
-    CHECK(w.timeDelay()->isFixed());
-    fx.addKeyframe(4, fx.truth(4));
-    REQUIRE(w.isOverfull());
-    WindowSolver(fx.options()).solve(w);
-    CHECK_FALSE(w.extrinsic()->isFixed());
-    CHECK_FALSE(w.timeDelay()->isFixed());
-    CHECK(w.calibration(0.0).extrinsic_free);
-    w.clearLidarFactors();
-    w.updateCalibrationGating();
-    CHECK(w.extrinsic()->isFixed());
-    CHECK(w.timeDelay()->isFixed());
+  o.calibration.min_information_ratio = 0.0;  // the observability test off: only the gating holds
+  for (const bool as_variable : {false, true}) {
+    o.calibration.marginalize_waiting = as_variable;
+    INFO("marginalize_waiting " << as_variable);
+    DYNAMIC_SECTION("held before the window is full, free once it is, held without LiDAR factors, marginalize_waiting " << as_variable) {
+      test::WindowFixture fx(o);  // 1.2 m/s >= td_min_speed (1 m/s)
+      fx.addKeyframes(4);
+      SlidingWindow& w = fx.window();
+      const WindowSolveOutcome waiting = WindowSolver(fx.options()).solve(w);
+      CHECK(w.numLidarFactors() > 0);
+      CHECK(w.extrinsic()->isFixed() == !as_variable);
+      CHECK(w.timeDelay()->isFixed() == !as_variable);
+      CHECK_FALSE(w.calibration(0.0).extrinsic_free);
+      CHECK_FALSE(w.calibration(0.0).time_delay_free);
+      CHECK(waiting.held_calibration_directions == (as_variable ? 7 : 0));
+      fx.addKeyframe(4, fx.truth(4));
+      REQUIRE(w.isOverfull());
+      const WindowSolveOutcome full = WindowSolver(fx.options()).solve(w);
+      CHECK_FALSE(w.extrinsic()->isFixed());
+      CHECK_FALSE(w.timeDelay()->isFixed());
+      CHECK(w.calibration(0.0).extrinsic_free);
+      CHECK(w.calibration(0.0).time_delay_free);
+      CHECK(full.held_calibration_directions == 0);
+      w.clearLidarFactors();
+      w.updateCalibrationGating();
+      CHECK_FALSE(w.calibration(0.0).extrinsic_free);
+      CHECK_FALSE(w.calibration(0.0).time_delay_free);
+      CHECK(w.holdUnobservedCalibration() == (as_variable ? 7 : 0));
+    }
+    DYNAMIC_SECTION("t_d held while the newest keyframe is slower than td_min_speed, marginalize_waiting " << as_variable) {
+      test::WindowFixture fx(o, Eigen::Vector3d(0.8, 0.0, 0.0));
+      fx.addKeyframes(5);
+      const WindowSolveOutcome outcome = WindowSolver(fx.options()).solve(fx.window());
+      CHECK(fx.window().calibration(0.0).extrinsic_free);
+      CHECK_FALSE(fx.window().calibration(0.0).time_delay_free);
+      CHECK(fx.window().timeDelay()->isFixed() == !as_variable);
+      CHECK(outcome.held_calibration_directions == (as_variable ? 1 : 0));
+    }
+    DYNAMIC_SECTION("never free when not estimated; free at once without hold_until_window_full, marginalize_waiting " << as_variable) {
+      EstimatorOptions held = o;
+      held.calibration.estimate_extrinsic = false;
+      test::WindowFixture a(held);
+      a.addKeyframes(5);
+      WindowSolver(a.options()).solve(a.window());
+      CHECK(a.window().extrinsic()->isFixed());
+      CHECK(a.window().calibration(0.0).time_delay_free);
+      EstimatorOptions eager = o;
+      eager.calibration.hold_until_window_full = false;
+      test::WindowFixture b(eager);
+      b.addKeyframes(2);
+      WindowSolver(b.options()).solve(b.window());
+      CHECK(b.window().calibration(0.0).extrinsic_free);
+      CHECK(b.window().calibration(0.0).time_delay_free);
+    }
   }
-  SECTION("t_d held while the newest keyframe is slower than td_min_speed") {
-    test::WindowFixture fx(o, Eigen::Vector3d(0.8, 0.0, 0.0));
+}
+
+// With marginalize_waiting, a t_d that waits enters the marginalization
+// prior as a variable, held by the solve: the prior keeps what the
+// marginalized factors say about it jointly with the states. Fixed, it is a
+// constant of the prior.
+TEST_CASE("a waiting time delay is a variable of the marginalization prior with marginalize_waiting", "[core][window]") {
+  EstimatorOptions o = fixtureOptions(MeasurementModel::kFfLins);
+  o.window_size = 4;
+  o.calibration.estimate_extrinsic = true;
+  o.calibration.estimate_time_delay = true;
+  for (const bool as_variable : {false, true}) {
+    o.calibration.marginalize_waiting = as_variable;
+    INFO("marginalize_waiting " << as_variable);
+    test::WindowFixture fx(o, Eigen::Vector3d(0.8, 0.0, 0.0));  // t_d waits: below td_min_speed
     fx.addKeyframes(5);
-    WindowSolver(fx.options()).solve(fx.window());
-    CHECK_FALSE(fx.window().extrinsic()->isFixed());
-    CHECK(fx.window().timeDelay()->isFixed());
-  }
-  SECTION("never free when not estimated; free at once without hold_until_window_full") {
-    EstimatorOptions held = o;
-    held.calibration.estimate_extrinsic = false;
-    test::WindowFixture a(held);
-    a.addKeyframes(5);
-    WindowSolver(a.options()).solve(a.window());
-    CHECK(a.window().extrinsic()->isFixed());
-    CHECK_FALSE(a.window().timeDelay()->isFixed());
-    EstimatorOptions eager = o;
-    eager.calibration.hold_until_window_full = false;
-    test::WindowFixture b(eager);
-    b.addKeyframes(2);
-    WindowSolver(b.options()).solve(b.window());
-    CHECK_FALSE(b.window().extrinsic()->isFixed());
-    CHECK_FALSE(b.window().timeDelay()->isFixed());
+    SlidingWindow& w = fx.window();
+    const double t_d_before = w.timeDelayValue();
+    WindowSolver(fx.options()).solve(w);
+    REQUIRE_FALSE(w.calibration(0.0).time_delay_free);
+    CHECK(std::abs(w.timeDelayValue() - t_d_before) < 1e-9);  // held by the solve
+    w.marginalizeOldest();
+    bool prior_has_time_delay = false;
+    for (const FactorEntry& f : w.problem().factors()) {
+      if (f.factor->typeName() != "marginalization_prior") continue;
+      for (const ParameterBlock* b : f.blocks) prior_has_time_delay |= b == w.timeDelay();
+    }
+    CHECK(prior_has_time_delay == as_variable);
   }
 }
 
