@@ -13,9 +13,14 @@ target_link_libraries(balins PRIVATE balins_bag)
 # Simulator (tools/sim).
 target_sources(balins PRIVATE cmd_simulate.cpp)
 target_link_libraries(balins PRIVATE balins_sim)
-# The estimator (core/).
+# The estimator (core/). The result files of `balins run` and its stop
+# signals are a library of their own, so that tests link them.
+add_library(balins_run_results STATIC line_file.cpp result_streams.cpp run_recorder.cpp stop_signals.cpp)
+target_include_directories(balins_run_results PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(balins_run_results PUBLIC balins_core balins_eval PRIVATE balins_warnings)
 target_sources(balins PRIVATE cmd_run.cpp)
-target_link_libraries(balins PRIVATE balins_core balins_core_yaml balins_dataset balins_dataset_feed balins_bag balins_eval)
+target_link_libraries(balins PRIVATE balins_core balins_core_yaml balins_dataset balins_dataset_feed balins_bag balins_eval
+                      balins_run_results)
 # Ablation runner, Tables IV/V/VI (tools/ablate).
 target_sources(balins PRIVATE cmd_ablate.cpp)
 target_link_libraries(balins PRIVATE balins_ablate)

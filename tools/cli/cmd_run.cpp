@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -22,6 +23,9 @@
 #include "tools/bag/bag_reader.h"
 #include "tools/bag/imu_decoder.h"
 #include "tools/bag/lidar_frame_decoder.h"
+#include "tools/cli/line_file.h"
+#include "tools/cli/run_recorder.h"
+#include "tools/cli/stop_signals.h"
 #include "tools/dataset/dataset.h"
 #include "tools/dataset/dataset_feed.h"
 #include "tools/eval/metrics_report.h"
@@ -118,31 +122,6 @@ RunArguments parseArguments(int argc, char** argv) {
   return a;
 }
 
-// Everything the run collects from the estimator's outputs.
-struct RunRecorder {
-  eval::Trajectory realtime, keyframes;
-  KeyframeEstimate last_keyframe;
-  std::vector<CalibrationEstimate> calibrations;
-  std::vector<std::string> events;
-  bool quiet = false;
-
-  void attach(Estimator& e) {
-    e.setRealtimeCallback([this](const RealtimePose& p) { realtime.push_back({p.t, p.p_w_b, p.q_w_b}); });
-    e.setKeyframeCallback([this](const KeyframeEstimate& k) {
-      keyframes.push_back({k.t, k.p_w_b, k.q_w_b});
-      last_keyframe = k;
-    });
-    e.setCalibrationCallback([this](const CalibrationEstimate& c) { calibrations.push_back(c); });
-    e.setEventCallback([this](const EstimatorEvent& ev) {
-      std::ostringstream os;
-      os << std::fixed << std::setprecision(3) << ev.t << " " << toString(ev.kind) << ": " << ev.message;
-      events.push_back(os.str());
-      const bool routine = ev.kind == EventKind::kFrameDropped || ev.kind == EventKind::kInitWaiting;
-      if (!quiet && (!routine || events.size() < 20)) std::fprintf(stderr, "  %s\n", os.str().c_str());
-    });
-  }
-};
-
 void progress(bool quiet, double fraction, const std::string& what) {
   if (!quiet) std::fprintf(stderr, "  [%3.0f%%] %s\n", 100.0 * fraction, what.c_str());
 }
@@ -161,7 +140,7 @@ double feedBag(const RunArguments& a, Estimator& estimator) {
   bag::BagMessage m;
   double t0 = -1.0, t_last = 0.0;
   std::size_t count = 0;
-  while (stream.next(m)) {
+  while (!stopRequested() && stream.next(m)) {
     ++count;
     if (m.connection->topic == a.imu_topic) {
       const bag::ImuMessage im = bag::decodeImu(m, imu_options);
@@ -178,33 +157,6 @@ double feedBag(const RunArguments& a, Estimator& estimator) {
     }
   }
   return t0 < 0.0 ? 0.0 : t_last - t0;
-}
-
-void writeCalibrationCsv(const std::string& path, const std::vector<CalibrationEstimate>& c) {
-  std::ofstream out(path);
-  out << "t,px,py,pz,qw,qx,qy,qz,time_delay,extrinsic_free,time_delay_free\n" << std::setprecision(17);
-  for (const CalibrationEstimate& e : c) {
-    out << e.t << "," << e.p_b_r.x() << "," << e.p_b_r.y() << "," << e.p_b_r.z() << "," << e.q_b_r.w() << ","
-        << e.q_b_r.x() << "," << e.q_b_r.y() << "," << e.q_b_r.z() << "," << e.time_delay << ","
-        << e.extrinsic_free << "," << e.time_delay_free << "\n";
-  }
-  if (!out) throw std::runtime_error("cannot write " + path);
-}
-
-void writeTimingsCsv(const std::string& path, const std::vector<KeyframeTiming>& timings) {
-  std::ofstream out(path);
-  out << "keyframe,t,map_update_s,association_s,first_solve_s,outlier_culling_s,second_solve_s,"
-         "marginalization_s,total_s,first_iterations,second_iterations,lidar_factors,culled_factors,"
-         "first_termination,second_termination,held_calibration_directions\n"
-      << std::setprecision(9);
-  for (const KeyframeTiming& k : timings) {
-    out << k.keyframe << "," << std::setprecision(17) << k.t << std::setprecision(9) << "," << k.map_update << ","
-        << k.association << "," << k.first_solve << "," << k.outlier_culling << "," << k.second_solve << ","
-        << k.marginalization << "," << k.total << "," << k.first_iterations << "," << k.second_iterations << ","
-        << k.lidar_factors << "," << k.culled_factors << "," << terminationToken(k.first_termination) << ","
-        << terminationToken(k.second_termination) << "," << k.held_calibration_directions << "\n";
-  }
-  if (!out) throw std::runtime_error("cannot write " + path);
 }
 
 // The last keyframe's biases against the initial bias prior (in sigmas of
@@ -261,6 +213,15 @@ std::string convergenceSummary(const EstimatorStatistics& st, const std::vector<
   return os.str();
 }
 
+// The first lines of summary.txt after SIGINT / SIGTERM.
+std::string interruptionSummary(double duration, bool initialized) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(3) << "INTERRUPTED      by " << (stopSignal() == SIGINT ? "SIGINT" : "SIGTERM")
+     << " after " << duration << " s of data; the results cover that part"
+     << (initialized ? "" : " (the initialization had not finished: no trajectory)") << "\n";
+  return os.str();
+}
+
 std::string jsonNumber(double v) {
   if (!std::isfinite(v)) return "null";
   std::ostringstream os;
@@ -305,30 +266,23 @@ int runRun(int argc, char** argv) {
   }
 
   Estimator estimator(options);
-  RunRecorder recorder;
-  recorder.quiet = args.quiet;
+  RunRecorder recorder(args.out, options, args.quiet);
   recorder.attach(estimator);
+  installStopHandlers();
   const auto wall_start = std::chrono::steady_clock::now();
   dataset::FeedOptions feed;
   feed.duration = args.duration;
+  feed.stop = stopRequested;
   if (!args.quiet) feed.progress = [](double fraction, const std::string& line) { progress(false, fraction, line); };
   const double duration = is_bag ? feedBag(args, estimator) : dataset::feedDataset(ds, estimator, feed);
   estimator.finish();
+  recorder.close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  if (!estimator.isInitialized()) {
+  const bool interrupted = stopRequested();
+  if (!estimator.isInitialized() && !interrupted) {
     throw std::runtime_error("initialization never finished: " +
-                             (recorder.events.empty() ? std::string("no IMU data") : recorder.events.back()) +
+                             (recorder.lastEvent().empty() ? std::string("no IMU data") : recorder.lastEvent()) +
                              " (the data must start with a still period; see initialization options)");
-  }
-
-  eval::writeTumTrajectory(dir + "trajectory_realtime.txt", recorder.realtime);
-  eval::writeTumTrajectory(dir + "trajectory_keyframes.txt", recorder.keyframes);
-  writeCalibrationCsv(dir + "calibration.csv", recorder.calibrations);
-  writeTimingsCsv(dir + "timings.csv", estimator.keyframeTimings());
-  {
-    std::string text;
-    for (const std::string& e : recorder.events) text += e + "\n";
-    eval::writeTextFile(dir + "events.txt", text);
   }
 
   // Table V figures: state-estimation time per keyframe, equivalent FPS.
@@ -338,6 +292,7 @@ int runRun(int argc, char** argv) {
   const double per_keyframe_ms = st.keyframes > 0 ? 1e3 * st.time_state_estimation / st.keyframes : 0.0;
   std::ostringstream summary;
   summary << std::fixed << std::setprecision(3);
+  if (interrupted) summary << interruptionSummary(duration, estimator.isInitialized());
   summary << "input            " << args.input << "\nmodel            " << toString(options.model)
           << "\nduration         " << duration << " s\nframes           " << st.frames_processed << " processed, "
           << st.frames_dropped << " dropped of " << st.frames_received << "\nkeyframes        " << st.keyframes
@@ -352,7 +307,7 @@ int runRun(int argc, char** argv) {
   summary << std::setprecision(5) << "extrinsic        p_b_r [" << cal.p_b_r.transpose() << "] m, q_wxyz ["
           << cal.q_b_r.w() << " " << cal.q_b_r.x() << " " << cal.q_b_r.y() << " " << cal.q_b_r.z()
           << "]\ntime delay       " << 1e3 * cal.time_delay << " ms\n";
-  if (!recorder.keyframes.empty()) summary << biasSummary(estimator, recorder.last_keyframe);
+  if (!recorder.keyframes().empty()) summary << biasSummary(estimator, recorder.lastKeyframe());
   double ext_rot_err = std::nan(""), ext_pos_err = std::nan(""), td_err = std::nan("");
   if (has_dataset && ds.hasTruth()) {
     const auto& tr = ds.truth();
@@ -364,25 +319,26 @@ int runRun(int argc, char** argv) {
   }
   std::string metrics_json = "null", keyframe_json = "null";
   double ate = std::nan(""), are = std::nan(""), kf_ate = std::nan(""), kf_are = std::nan("");
-  if (has_dataset && ds.hasGroundTruth()) {
-    const eval::EvaluationResult rt = eval::evaluateTrajectory(ds.groundTruth(), recorder.realtime);
+  if (has_dataset && ds.hasGroundTruth() && recorder.realtime().size() >= 3) {  // 3: an alignment's minimum
+    const eval::EvaluationResult rt = eval::evaluateTrajectory(ds.groundTruth(), recorder.realtime());
     metrics_json = eval::evaluationToJson(rt);
-    eval::writeTextFile(dir + "metrics.json", metrics_json);
+    writeFileAtomically(dir + "metrics.json", metrics_json);
     ate = rt.ate_m.rmse;
     are = rt.are_deg.rmse;
-    if (recorder.keyframes.size() >= 3) {
-      const eval::EvaluationResult kf = eval::evaluateTrajectory(ds.groundTruth(), recorder.keyframes);
+    if (recorder.keyframes().size() >= 3) {
+      const eval::EvaluationResult kf = eval::evaluateTrajectory(ds.groundTruth(), recorder.keyframes());
       keyframe_json = eval::evaluationToJson(kf);
-      eval::writeTextFile(dir + "metrics_keyframes.json", keyframe_json);
+      writeFileAtomically(dir + "metrics_keyframes.json", keyframe_json);
       kf_ate = kf.ate_m.rmse;
       kf_are = kf.are_deg.rmse;
     }
     summary << std::setprecision(4) << "ATE / ARE        real-time " << ate << " m / " << are << " deg; keyframes "
             << kf_ate << " m / " << kf_are << " deg (SE(3)-aligned RMSE)\n";
   }
-  eval::writeTextFile(dir + "summary.txt", summary.str());
+  writeFileAtomically(dir + "summary.txt", summary.str());
   std::ostringstream run;
-  run << "{\n  \"format\": \"balins-run/1\",\n  \"model\": \"" << toString(options.model) << "\",\n"
+  run << "{\n  \"format\": \"balins-run/1\",\n  \"interrupted\": " << (interrupted ? "true" : "false")
+      << ",\n  \"model\": \"" << toString(options.model) << "\",\n"
       << "  \"duration_s\": " << jsonNumber(duration) << ",\n  \"frames_processed\": " << st.frames_processed
       << ",\n  \"keyframes\": " << st.keyframes << ",\n  \"state_estimation_ms_per_keyframe\": "
       << jsonNumber(per_keyframe_ms) << ",\n  \"processing_s\": " << jsonNumber(st.time_total)
@@ -396,10 +352,10 @@ int runRun(int argc, char** argv) {
       << ",\n  \"windows_converged_fraction\": " << jsonNumber(convergedFraction(st))
       << ",\n  \"lm_iterations_per_window\": " << jsonNumber(iterationsPerWindow(estimator.keyframeTimings()))
       << "\n}\n";
-  eval::writeTextFile(dir + "run.json", run.str());
+  writeFileAtomically(dir + "run.json", run.str());
   if (!args.quiet) std::fprintf(stderr, "%s", summary.str().c_str());
   std::printf("%s", summary.str().c_str());
-  return 0;
+  return stopExitStatus();
 }
 
 }  // namespace balins::cli

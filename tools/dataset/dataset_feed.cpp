@@ -22,11 +22,12 @@ double feed(const Dataset& ds, const ReadFrame& read_frame, Estimator& estimator
   if (imu.empty()) throw std::invalid_argument(ds.directory() + ": the dataset has no IMU samples");
   const double t0 = imu.front().t;
   const double t_stop = options.duration > 0.0 ? t0 + options.duration : imu.back().t;
+  const auto stopped = [&] { return options.stop && options.stop(); };
   std::size_t next_imu = 0;
   int last_decile = -1;
   for (std::size_t i = 0; i < ds.frameCount(); ++i) {
     const double ts = ds.frameIndex(i).timestamp;
-    if (ts > t_stop) break;
+    if (ts > t_stop || stopped()) break;
     const LidarFrame& frame = read_frame(i);
     double t_end = frame.timestamp;
     for (const LidarPoint& p : frame.points) t_end = std::max(t_end, frame.timestamp + p.time_offset);
@@ -42,8 +43,8 @@ double feed(const Dataset& ds, const ReadFrame& read_frame, Estimator& estimator
                                                       std::to_string(estimator.statistics().keyframes) + " keyframes");
     }
   }
-  while (next_imu < imu.size() && imu[next_imu].t <= t_stop) estimator.addImu(imu[next_imu++]);
-  return std::min(t_stop, imu.back().t) - t0;
+  while (next_imu < imu.size() && imu[next_imu].t <= t_stop && !stopped()) estimator.addImu(imu[next_imu++]);
+  return next_imu > 0 ? imu[next_imu - 1].t - t0 : 0.0;
 }
 
 }  // namespace

@@ -26,13 +26,17 @@ struct FeedOptions {
   double duration = 0.0;  // s of data from the first IMU sample; <= 0: all of it
   // Called at every tenth of the data with the fraction done and a line to print.
   std::function<void(double fraction, const std::string& line)> progress;
+  // Polled before each frame and each IMU sample after the last frame; true
+  // stops the feeding there (`balins run` on SIGINT / SIGTERM).
+  std::function<bool()> stop;
 };
 
 // For each frame (in order, up to the duration): the IMU samples up to the
 // frame's end time, then the frame; then the remaining IMU samples. Frames
 // are read from disk one at a time, or taken from `frames` (all of the
 // dataset's frames, read before: bench_estimator times the estimator only).
-// Returns the duration fed (s). Does not call finish().
+// Returns the duration fed (s): up to the last IMU sample fed. Does not call
+// finish().
 double feedDataset(const Dataset& ds, Estimator& estimator, const FeedOptions& options = {});
 double feedDataset(const Dataset& ds, const std::vector<LidarFrame>& frames, Estimator& estimator,
                    const FeedOptions& options = {});

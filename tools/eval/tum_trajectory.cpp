@@ -100,21 +100,21 @@ Trajectory readTumTrajectory(const std::string& path) {
   return parseTumTrajectory(in, path);
 }
 
-void writeTumTrajectory(std::ostream& out, const Trajectory& trajectory) {
-  out << "# t tx ty tz qx qy qz qw\n";
+std::string formatTumLine(const StampedPose& pose) {
   std::string line;
-  for (const auto& pose : trajectory) {
-    line.clear();
-    appendNumber(line, pose.t, std::chars_format::fixed);
-    const double values[7] = {pose.p_w_b.x(), pose.p_w_b.y(), pose.p_w_b.z(), pose.q_w_b.x(),
-                              pose.q_w_b.y(), pose.q_w_b.z(), pose.q_w_b.w()};
-    for (double value : values) {
-      line.push_back(' ');
-      appendNumber(line, value, std::chars_format::general);
-    }
-    line.push_back('\n');
-    out << line;
+  appendNumber(line, pose.t, std::chars_format::fixed);
+  const double values[7] = {pose.p_w_b.x(), pose.p_w_b.y(), pose.p_w_b.z(), pose.q_w_b.x(),
+                            pose.q_w_b.y(), pose.q_w_b.z(), pose.q_w_b.w()};
+  for (double value : values) {
+    line.push_back(' ');
+    appendNumber(line, value, std::chars_format::general);
   }
+  return line;
+}
+
+void writeTumTrajectory(std::ostream& out, const Trajectory& trajectory) {
+  out << kTumHeader << "\n";
+  for (const auto& pose : trajectory) out << formatTumLine(pose) << "\n";
 }
 
 void writeTumTrajectory(const std::string& path, const Trajectory& trajectory) {

@@ -45,6 +45,12 @@ Trajectory readTumTrajectory(const std::string& path);
 // Same, from a stream; source_name is used in error messages.
 Trajectory parseTumTrajectory(std::istream& in, const std::string& source_name);
 
+// The header line of a written TUM file.
+constexpr const char* kTumHeader = "# t tx ty tz qx qy qz qw";
+
+// One pose as a TUM line, without the newline, numbers as below.
+std::string formatTumLine(const StampedPose& pose);
+
 // Writes a TUM file with a "# t tx ty tz qx qy qz qw" header. Every number is
 // written as the shortest decimal string that reads back to the same double
 // (std::to_chars), so timestamps keep their full precision. Throws

@@ -1,0 +1,61 @@
+// The streamed files of a `balins run` result folder: trajectory_realtime.txt,
+// trajectory_keyframes.txt, calibration.csv, timings.csv and events.txt
+// (columns, units and frames in docs/design.md, "The result folder").
+//
+// Every line is written (LineFile: one write() per line) when the estimator
+// produces it, so the files are complete up to the last output whatever
+// ends the run. Two orderings need care:
+//   - timings.csv: the estimator appends a KeyframeTiming after the
+//     keyframe's other outputs; writeNewTimings() is called on every output
+//     and writes the entries not written yet;
+//   - events.txt is in time order, but the estimator reports some events
+//     late (a LiDAR frame dropped when the IMU buffer no longer covers it,
+//     the initialization dated to the end of the still period). An event is
+//     held until the newest output time is `event_horizon` past it; one that
+//     comes even later is written at once, and close() then rewrites the
+//     file in time order.
+#pragma once
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/estimator_types.h"
+#include "tools/cli/line_file.h"
+
+namespace balins::cli {
+
+class ResultStreams {
+ public:
+  // Creates (truncates) the five files in dir (which must exist) and writes
+  // their headers. Throws std::runtime_error naming a file it cannot create.
+  ResultStreams(const std::string& dir, double event_horizon);
+
+  void writeRealtime(const RealtimePose& pose);
+  void writeKeyframe(const KeyframeEstimate& keyframe);
+  void writeCalibration(const CalibrationEstimate& calibration);
+  void writeNewTimings(const std::vector<KeyframeTiming>& timings);
+  void writeEvent(const EstimatorEvent& event);
+  // Writes the events still held; events.txt is then in time order.
+  void close();
+
+  // The event line as written (also what the CLI prints).
+  static std::string eventLine(const EstimatorEvent& event);
+
+ private:
+  void advanceTime(double t);
+  void releaseEvents(double up_to);
+
+  std::string events_path_;
+  LineFile realtime_, keyframes_, calibration_, timings_, events_;
+  std::size_t timings_written_ = 0;
+  double event_horizon_;
+  double newest_time_;
+  double last_event_time_;
+  std::multimap<double, std::string> held_events_;
+  std::vector<std::pair<double, std::string>> written_events_;  // to rewrite in order
+  bool events_out_of_order_ = false;
+};
+
+}  // namespace balins::cli
