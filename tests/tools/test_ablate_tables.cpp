@@ -137,6 +137,22 @@ TEST_CASE("ablate run outcome: unreadable or missing results are failures with a
   CHECK(readRunOutcome(dir).reason.find("state_estimation_ms_per_keyframe") != std::string::npos);
 }
 
+TEST_CASE("ablate run outcome: a run stopped by a signal is not finished, so resuming runs it again", "[ablate]") {
+  const std::string dir = kTmp + "/interrupted_run";
+  removeTree(dir);
+  writeRun(dir, 1.0, 1.0, 1.0, 1.0);
+  CHECK(isRunFinished(dir));
+  writeText(dir + "/run.json", "{\"format\": \"balins-run/1\", \"interrupted\": true, \"duration_s\": 8}");
+  CHECK_FALSE(isRunFinished(dir));
+  const RunOutcome r = readRunOutcome(dir);
+  CHECK_FALSE(r.ok);
+  CHECK(r.reason.find("interrupted") != std::string::npos);
+  writeText(dir + "/run.json", "{\"format\": \"balins-run/1\", \"interrupted\": false, \"duration_s\": 20, "
+                               "\"processing_s\": 2, \"state_estimation_ms_per_keyframe\": 1, \"equivalent_fps\": 1}");
+  CHECK(isRunFinished(dir));
+  CHECK(readRunOutcome(dir).ok);
+}
+
 TEST_CASE("ablate variant options: only non-default keys, strict overlay errors", "[ablate]") {
   const std::string dir = kTmp + "/variants";
   removeTree(dir);

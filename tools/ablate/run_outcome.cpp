@@ -9,8 +9,23 @@
 
 namespace balins::ablate {
 
+namespace {
+
+// An unreadable run.json counts as not interrupted: readRunOutcome reports it.
+bool wasInterrupted(const std::string& run_dir) {
+  const std::string what = run_dir + "/run.json";
+  try {
+    const eval::JsonValue run = eval::JsonValue::parseFile(what);
+    return run.has("interrupted") && run.at("interrupted", what).asBool(what + " interrupted");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
 bool isRunFinished(const std::string& run_dir) {
-  return fileExists(run_dir + "/metrics.json") && fileExists(run_dir + "/run.json");
+  return fileExists(run_dir + "/metrics.json") && fileExists(run_dir + "/run.json") && !wasInterrupted(run_dir);
 }
 
 RunOutcome readRunOutcome(const std::string& run_dir) {
@@ -22,6 +37,8 @@ RunOutcome readRunOutcome(const std::string& run_dir) {
       std::getline(in, r.reason);
     } else if (!directoryExists(run_dir)) {
       r.reason = "not run (no folder " + run_dir + ")";
+    } else if (fileExists(run_dir + "/run.json") && wasInterrupted(run_dir)) {
+      r.reason = "interrupted (SIGINT / SIGTERM): the run is incomplete";
     } else {
       r.reason = std::string("no ") + (fileExists(run_dir + "/metrics.json") ? "run.json" : "metrics.json");
     }

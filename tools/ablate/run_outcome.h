@@ -23,7 +23,9 @@ struct RunOutcome {
 };
 
 // A run is finished when `balins run` wrote both metrics.json and run.json
-// (run.json is its last file). This is what resuming skips on.
+// (run.json is its last file) and was not interrupted (a run stopped by
+// SIGINT / SIGTERM writes them too, with "interrupted": true). This is what
+// resuming skips on.
 bool isRunFinished(const std::string& run_dir);
 // Never throws: an unreadable folder is a failed outcome whose reason says
 // why (first line of failure.txt when the runner recorded one).
