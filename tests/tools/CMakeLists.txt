@@ -42,6 +42,20 @@ if(TARGET balins_dataset)
     LIBS balins_dataset)
 endif()
 
+# The result files of `balins run` (tools/cli): streamed lines, event order;
+# and the run stopped by signals through the executable (SLOW: real runs).
+if(TARGET balins_run_results)
+  balins_add_test(test_run_results SOURCES test_run_result_streams.cpp LIBS balins_run_results)
+  target_include_directories(test_run_results PRIVATE ${PROJECT_SOURCE_DIR})
+  if(TARGET balins)
+    balins_add_test(test_run_interrupt SLOW SOURCES test_run_interrupt.cpp LIBS balins_core balins_eval)
+    target_include_directories(test_run_interrupt PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(test_run_interrupt PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
+                               BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(test_run_interrupt balins)
+  endif()
+endif()
+
 # Ablation runner (tools/ablate): tables from hand-made run folders (fast), and
 # an end-to-end smoke run through the balins executable (SLOW: real estimator runs).
 if(TARGET balins_ablate)
