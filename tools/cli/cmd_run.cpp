@@ -52,7 +52,10 @@ const char* kRunUsage =
     "the causal INS output), trajectory_keyframes.txt (TUM, states leaving the window),\n"
     "calibration.csv (extrinsic and t_d after every solve), timings.csv (per keyframe),\n"
     "events.txt, summary.txt, run.json, and with groundtruth.txt metrics.json (ATE/ARE of the\n"
-    "real-time trajectory, format balins-eval/1) and metrics_keyframes.json.\n";
+    "real-time trajectory, format balins-eval/1) and metrics_keyframes.json (docs/result_folder.md).\n"
+    "Trajectories, calibration, timings and events are written as they are produced. SIGINT or\n"
+    "SIGTERM stops reading, flushes the window and writes every file (run.json \"interrupted\": true);\n"
+    "the exit status is then 130 or 143.\n";
 
 void makeDirectory(const std::string& dir) {
   std::string partial;
