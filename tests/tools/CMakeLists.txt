@@ -26,9 +26,11 @@ if(TARGET balins_bag)
       test_bag_python.cpp
       test_bag_fuzz.cpp
       test_bag_errors.cpp
+      test_bag_cut.cpp
     LIBS balins_bag)
   target_compile_definitions(test_bag PRIVATE
     BALINS_BAG_WRITER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/write_test_bags.py")
+  balins_add_test(test_bag_cut_all SLOW SOURCES test_bag_cut_all.cpp LIBS balins_bag)
 endif()
 if(TARGET balins_sim)
   balins_add_test(test_sim

@@ -91,26 +91,37 @@ TEST_CASE("Another format version is named", "[bag][errors]") {
   CHECK_THROWS_WITH(BagReader(path), Contains("'#ROSRECORD V1.2'") && Contains("format 2.0 only"));
 }
 
-TEST_CASE("An unindexed bag (index_pos 0) says how to repair it", "[bag][errors]") {
+TEST_CASE("An unindexed or truncated bag is read by walking its chunks; the reason names the byte and record",
+          "[bag][errors]") {
+  // Exact messages of cut bags: test_bag_cut.cpp. Here: what the reader says.
   const std::string path = editedCopy("cruise_example.bag", "unindexed", [](auto& b) {
     const std::size_t at = findText(b, "index_pos=") + 10;
     std::fill(b.begin() + at, b.begin() + at + 8, 0);
   });
-  CHECK_THROWS_WITH(BagReader(path), Contains("index_pos is 0") && Contains("rosbag reindex") &&
-                                         Contains("record at byte offset 13"));
-}
-
-TEST_CASE("A truncated bag names the byte offset and the record", "[bag][errors]") {
+  const BagReader unindexed(path);
+  CHECK(unindexed.messageCount() == 8647);
+  CHECK_THAT(unindexed.recovery().reason, Contains("index_pos is 0") && Contains("record at byte offset 13"));
   const std::vector<std::uint8_t> full = readFileBytes(kRealBagDir + "cruise_example.bag");
   // Cut inside the index section (the last 2 kB: chunk-info record).
   std::vector<std::uint8_t> cut(full.begin(), full.end() - 20);
   writeFileBytes(kTmp + "truncated.bag", cut);
-  CHECK_THROWS_WITH(BagReader(kTmp + "truncated.bag"),
-                    Contains(kTmp + "truncated.bag") && Contains("byte offset") && Contains("chunk info"));
+  const BagReader in_index(kTmp + "truncated.bag");
+  CHECK(in_index.messageCount() == 8647);
+  CHECK_THAT(in_index.recovery().reason, Contains(kTmp + "truncated.bag") && Contains("byte offset") &&
+                                             Contains("chunk info") && Contains("readable data ends at byte"));
   // Cut inside the chunk (before the index): the index position is outside.
   cut.assign(full.begin(), full.begin() + 100000);
   writeFileBytes(kTmp + "truncated2.bag", cut);
-  CHECK_THROWS_WITH(BagReader(kTmp + "truncated2.bag"), Contains("index_pos") && Contains("outside the file"));
+  const BagReader in_chunk(kTmp + "truncated2.bag");
+  CHECK(in_chunk.messageCount() > 0);
+  CHECK(in_chunk.messageCount() < 8647);
+  CHECK_THAT(in_chunk.recovery().reason, Contains("index_pos") && Contains("outside the file") &&
+                                             Contains("chunk at byte 4117 is cut"));
+  // Not one readable message: an error that says what was tried.
+  cut.assign(full.begin(), full.begin() + 4200);
+  writeFileBytes(kTmp + "truncated3.bag", cut);
+  CHECK_THROWS_WITH(BagReader(kTmp + "truncated3.bag"),
+                    Contains(kTmp + "truncated3.bag") && Contains("no readable message") && Contains("byte"));
 }
 
 TEST_CASE("An unknown chunk compression is named", "[bag][errors]") {

@@ -7,7 +7,9 @@ find_path(BALINS_LZ4_INCLUDE_DIR lz4frame.h REQUIRED)
 add_library(balins_bag
   bag_file.cpp
   bag_reader.cpp
+  bag_recovery.cpp
   chunk_decompress.cpp
+  connection_record.cpp
   imu_decoder.cpp
   livox_decoder.cpp
   message_types.cpp

@@ -7,8 +7,11 @@
 #include <utility>
 
 #include "tools/bag/bag_file.h"
+#include "tools/bag/bag_index.h"
+#include "tools/bag/bag_recovery.h"
 #include "tools/bag/byte_reader.h"
 #include "tools/bag/chunk_decompress.h"
+#include "tools/bag/connection_record.h"
 #include "tools/bag/record_fields.h"
 
 namespace balins::bag {
@@ -27,31 +30,7 @@ std::uint32_t load32(const std::uint8_t* p) {
   return v;
 }
 
-struct ChunkEntry {
-  ChunkCompression compression = ChunkCompression::kNone;
-  std::uint64_t data_position = 0;
-  std::uint64_t index_position = 0;  // first index-data record after the chunk
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> counts;  // (connection index, messages)
-  std::string where;                                            // "file x, chunk at byte N (lz4)"
-};
-
-struct IndexEntry {
-  std::uint64_t time_ns;
-  std::uint32_t chunk;
-  std::uint32_t offset;  // in the chunk's uncompressed bytes
-  std::uint32_t connection;
-};
-
 }  // namespace
-
-struct BagIndex {
-  explicit BagIndex(const std::string& path) : file(path) {}
-  BagFile file;
-  std::vector<Connection> connections;
-  std::vector<ChunkSummary> summaries;
-  std::vector<ChunkEntry> chunks;  // parallel to summaries
-  std::unordered_map<std::uint32_t, std::uint32_t> connection_by_id;
-};
 
 namespace {
 
@@ -83,22 +62,10 @@ Connection readConnection(const BagIndex& index, std::uint64_t position, std::ui
   const RecordSpan span = readRecord(index.file, position, header, "connection record");
   const RecordFields fields(header.data(), header.size(), span.header_position, position, fileWhere(index.file));
   fields.expectOp(kOpConnection, "in the index section");
-  Connection c;
-  c.id = fields.u32("conn");
-  c.topic = std::string(fields.string("topic"));
-  // The data of a connection record is itself a header: the connection
-  // header the publisher sent (type, md5sum, message_definition, ...).
   std::vector<std::uint8_t> data(span.data_length);
   index.file.read(span.data_position, data.data(), data.size(), "connection header");
-  const RecordFields conn(data.data(), data.size(), span.data_position, position,
-                          fileWhere(index.file) + " (data of connection " + std::to_string(c.id) + ")");
-  c.type = std::string(conn.string("type"));
-  c.md5sum = std::string(conn.string("md5sum"));
-  c.message_definition = std::string(conn.string("message_definition"));
-  if (conn.has("callerid")) c.callerid = std::string(conn.string("callerid"));
-  if (conn.has("latching")) c.latching = conn.string("latching") == "1";
   next = span.end();
-  return c;
+  return connectionFromRecord(fields, data.data(), data.size(), span.data_position, position, fileWhere(index.file));
 }
 
 void readChunkInfo(BagIndex& index, std::uint64_t position, std::uint64_t& next) {
@@ -160,6 +127,34 @@ void readChunkHeader(const BagIndex& index, ChunkSummary& summary, ChunkEntry& e
   entry.index_position = span.end();
 }
 
+// The bag's own index: connection and chunk-info records at index_pos, then
+// each chunk's record header.
+void readIndexSection(BagIndex& index, const RecordFields& bag_header, std::uint64_t header_end) {
+  const BagFile& file = index.file;
+  const std::uint64_t index_pos = bag_header.u64("index_pos");
+  const std::uint32_t conn_count = bag_header.u32("conn_count");
+  const std::uint32_t chunk_count = bag_header.u32("chunk_count");
+  if (index_pos == 0) bag_header.fail("index_pos is 0: the bag was not closed (recording interrupted?) and has no index");
+  if (index_pos < header_end || index_pos > file.size()) {
+    bag_header.fail("index_pos " + std::to_string(index_pos) + " lies outside the file's " +
+                    std::to_string(file.size()) + " bytes");
+  }
+  std::uint64_t position = index_pos;
+  for (std::uint32_t i = 0; i < conn_count; ++i) {
+    const std::uint64_t record = position;
+    Connection c = readConnection(index, position, position);
+    if (!index.connection_by_id.emplace(c.id, static_cast<std::uint32_t>(index.connections.size())).second) {
+      throw BagError(fileWhere(file) + ", connection record at byte offset " + std::to_string(record) +
+                     ": connection id " + std::to_string(c.id) + " appears twice in the index");
+    }
+    index.connections.push_back(std::move(c));
+  }
+  for (std::uint32_t i = 0; i < chunk_count; ++i) readChunkInfo(index, position, position);
+  for (std::size_t i = 0; i < index.chunks.size(); ++i) readChunkHeader(index, index.summaries[i], index.chunks[i]);
+}
+
+// The index section when it is usable, otherwise the chunks walked
+// (bag_recovery.h); the version line and the bag header must be readable.
 std::shared_ptr<BagIndex> openIndex(const std::string& path) {
   auto index = std::make_shared<BagIndex>(path);
   const BagFile& file = index->file;
@@ -169,30 +164,11 @@ std::shared_ptr<BagIndex> openIndex(const std::string& path) {
   const RecordSpan span = readRecord(file, kMagicSize, header, "bag header record");
   const RecordFields fields(header.data(), header.size(), span.header_position, kMagicSize, fileWhere(file));
   fields.expectOp(kOpBagHeader, "after the version line");
-  const std::uint64_t index_pos = fields.u64("index_pos");
-  const std::uint32_t conn_count = fields.u32("conn_count");
-  const std::uint32_t chunk_count = fields.u32("chunk_count");
-  if (index_pos == 0) {
-    fields.fail("index_pos is 0: the bag was not closed (recording interrupted?) and has no index; "
-                "`rosbag reindex` repairs it");
+  try {
+    readIndexSection(*index, fields, span.end());
+  } catch (const BagError& e) {
+    walkChunks(*index, span.end(), e.what());
   }
-  if (index_pos < span.end() || index_pos > file.size()) {
-    fields.fail("index_pos " + std::to_string(index_pos) + " lies outside the file's " +
-                std::to_string(file.size()) + " bytes");
-  }
-
-  std::uint64_t position = index_pos;
-  for (std::uint32_t i = 0; i < conn_count; ++i) {
-    const std::uint64_t record = position;
-    Connection c = readConnection(*index, position, position);
-    if (!index->connection_by_id.emplace(c.id, static_cast<std::uint32_t>(index->connections.size())).second) {
-      throw BagError(fileWhere(file) + ", connection record at byte offset " + std::to_string(record) +
-                     ": connection id " + std::to_string(c.id) + " appears twice in the index");
-    }
-    index->connections.push_back(std::move(c));
-  }
-  for (std::uint32_t i = 0; i < chunk_count; ++i) readChunkInfo(*index, position, position);
-  for (std::size_t i = 0; i < index->chunks.size(); ++i) readChunkHeader(*index, index->summaries[i], index->chunks[i]);
   return index;
 }
 
@@ -242,6 +218,16 @@ class ChunkCache {
     }
     scratch_.reserve(summary.stored_size);
     index_.file.read(entry.data_position, scratch_.data.get(), summary.stored_size, "chunk data");
+    if (entry.cut) {
+      // The walk decoded this prefix from the same bytes.
+      const std::size_t n = decompressChunkPrefix(entry.compression, scratch_.data.get(), summary.stored_size,
+                                                  slot.buffer, summary.uncompressed_size);
+      if (n < summary.uncompressed_size) {
+        throw BagError(entry.where + ": the cut chunk now decodes to " + std::to_string(n) + " bytes, " +
+                       std::to_string(summary.uncompressed_size) + " when the bag was opened (file changed?)");
+      }
+      return;
+    }
     decompressChunk(entry.compression, scratch_.data.get(), summary.stored_size, slot.buffer,
                     summary.uncompressed_size, entry.where, verify_checksums_);
   }
@@ -257,6 +243,12 @@ class ChunkCache {
 void readChunkIndex(const BagIndex& index, std::uint32_t chunk, const std::vector<char>& selected,
                     std::vector<IndexEntry>& out) {
   const ChunkEntry& entry = index.chunks[chunk];
+  if (entry.walked) {
+    for (const IndexEntry& e : entry.walked_entries) {
+      if (selected[e.connection]) out.push_back(e);
+    }
+    return;
+  }
   const ChunkSummary& summary = index.summaries[chunk];
   std::uint64_t position = entry.index_position;
   std::vector<std::uint8_t> header;
@@ -418,6 +410,7 @@ const std::string& BagReader::path() const { return index_->file.path(); }
 std::uint64_t BagReader::fileSize() const { return index_->file.size(); }
 const std::vector<Connection>& BagReader::connections() const { return index_->connections; }
 const std::vector<ChunkSummary>& BagReader::chunks() const { return index_->summaries; }
+const IndexRecovery& BagReader::recovery() const { return index_->recovery; }
 
 std::vector<TopicInfo> BagReader::topics() const {
   std::map<std::string, TopicInfo> by_topic;

@@ -9,7 +9,8 @@
 // counts). Every record is <uint32 header_len><header><uint32 data_len><data>.
 //
 // Opening reads only the bag header, the index section and each chunk's
-// record header. A MessageStream reads the index-data records of the chunks
+// record header (a bag without a usable index: its chunks, walked once,
+// bag_recovery.h). A MessageStream reads the index-data records of the chunks
 // that hold the chosen topics, sorts their entries by time (so chunks that
 // are out of order still give messages in time order), and decompresses
 // chunks on demand into a small LRU cache: memory is a few chunks plus 24
@@ -46,6 +47,21 @@ struct BagReaderOptions {
   bool verify_lz4_checksum = true;
 };
 
+// How the reader found the bag's messages. A bag whose recording was cut
+// (no index at the end: index_pos 0, or an index section that is cut or
+// corrupt) is read by walking its chunk records from the start, as
+// `rosbag reindex` does: connections and messages are collected in file
+// order up to the last complete record; a chunk cut in the middle gives the
+// messages whose records are complete (for compressed chunks: those in the
+// part that decodes).
+struct IndexRecovery {
+  bool used = false;               // false: the bag's own index was read
+  std::string reason;              // why the index was not usable
+  std::uint64_t readable_end = 0;  // byte offset where the readable data ends
+  // One line for people: what was met and where the data ends.
+  std::string summary(std::uint64_t file_size) const;
+};
+
 struct BagIndex;  // opened file and parsed index, shared by reader and streams
 
 // Messages of the chosen connections in time order (ties: file order).
@@ -70,8 +86,9 @@ class MessageStream {
 
 class BagReader {
  public:
-  // Opens the bag and reads its index; throws BagError on a missing file,
-  // another format version, an unindexed or corrupt bag.
+  // Opens the bag and reads its index, or walks its chunks when the index is
+  // missing or unusable (recovery()); throws BagError on a missing file,
+  // another format version, or a bag in which not one chunk can be read.
   explicit BagReader(const std::string& path, BagReaderOptions options = {});
   ~BagReader();
   BagReader(BagReader&&) noexcept;
@@ -81,6 +98,8 @@ class BagReader {
   std::uint64_t fileSize() const;
   const std::vector<Connection>& connections() const;
   const std::vector<ChunkSummary>& chunks() const;
+  // Whether the index was rebuilt by walking the chunks, and why.
+  const IndexRecovery& recovery() const;
   // One entry per topic, sorted by name; counts from the chunk-info records.
   std::vector<TopicInfo> topics() const;
   bool hasTopic(const std::string& topic) const;

@@ -147,7 +147,74 @@ void decompressLz4(const std::uint8_t* src, std::size_t src_size, ByteBuffer& ou
   }
 }
 
+std::size_t bz2Prefix(const std::uint8_t* src, std::size_t src_size, ByteBuffer& out, std::size_t max_size) {
+  bz_stream s{};
+  if (BZ2_bzDecompressInit(&s, 0, 0) != BZ_OK) return 0;
+  struct End {
+    bz_stream* s;
+    ~End() { BZ2_bzDecompressEnd(s); }
+  } end{&s};
+  s.next_in = const_cast<char*>(reinterpret_cast<const char*>(src));
+  s.avail_in = static_cast<unsigned int>(std::min<std::size_t>(src_size, UINT_MAX));
+  std::size_t produced = 0;
+  out.reserve(initialCapacity(src_size, max_size));
+  for (;;) {
+    s.next_out = reinterpret_cast<char*>(out.data.get() + produced);
+    s.avail_out = static_cast<unsigned int>(std::min<std::size_t>(out.capacity - produced, UINT_MAX));
+    const unsigned int before = s.avail_out;
+    const int rc = BZ2_bzDecompress(&s);
+    produced += before - s.avail_out;
+    if (rc != BZ_OK) return produced;  // stream end or corrupt data
+    if (s.avail_out == 0) {
+      if (!grow(out, produced, max_size)) return produced;
+    } else if (s.avail_in == 0) {
+      return produced;
+    }
+  }
+}
+
+std::size_t lz4Prefix(const std::uint8_t* src, std::size_t src_size, ByteBuffer& out, std::size_t max_size) {
+  LZ4F_dctx* raw = nullptr;
+  if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) return 0;
+  std::unique_ptr<LZ4F_dctx, Lz4ContextDeleter> ctx(raw);
+  std::size_t in_pos = 0;
+  std::size_t produced = 0;
+  out.reserve(initialCapacity(src_size, max_size));
+  LZ4F_decompressOptions_t options{};  // stableDst off: the buffer may move
+  for (;;) {
+    std::size_t in_n = src_size - in_pos;
+    std::size_t out_n = out.capacity - produced;
+    const std::size_t hint =
+        LZ4F_decompress(ctx.get(), out.data.get() + produced, &out_n, src + in_pos, &in_n, &options);
+    if (LZ4F_isError(hint)) return produced;
+    in_pos += in_n;
+    produced += out_n;
+    if (hint == 0) return produced;  // frame complete
+    if (produced == out.capacity) {
+      if (!grow(out, produced, max_size)) return produced;
+    } else if (in_n == 0 && out_n == 0) {
+      return produced;  // out of input
+    }
+  }
+}
+
 }  // namespace
+
+std::size_t decompressChunkPrefix(ChunkCompression compression, const std::uint8_t* src, std::size_t src_size,
+                                  ByteBuffer& out, std::size_t max_size) {
+  if (max_size == 0) return 0;
+  switch (compression) {
+    case ChunkCompression::kNone: {
+      const std::size_t n = std::min(src_size, max_size);
+      out.reserve(n);
+      if (n > 0) std::memcpy(out.data.get(), src, n);
+      return n;
+    }
+    case ChunkCompression::kBz2: return bz2Prefix(src, src_size, out, max_size);
+    case ChunkCompression::kLz4: return lz4Prefix(src, src_size, out, max_size);
+  }
+  return 0;
+}
 
 void decompressChunk(ChunkCompression compression, const std::uint8_t* src, std::size_t src_size, ByteBuffer& out,
                      std::size_t expected_size, const std::string& where, bool verify_checksums) {

@@ -34,4 +34,12 @@ struct ByteBuffer {
 void decompressChunk(ChunkCompression compression, const std::uint8_t* src, std::size_t src_size, ByteBuffer& out,
                      std::size_t expected_size, const std::string& where, bool verify_checksums = true);
 
+// Decodes as much of a compressed chunk as its bytes give, for a chunk cut
+// by the end of a recording: stops, without an error, where the data ends or
+// stops decoding, or at max_size bytes of output. Returns the bytes
+// produced into out. bz2 and lz4 emit whole blocks only, so the part of a
+// cut block is lost.
+std::size_t decompressChunkPrefix(ChunkCompression compression, const std::uint8_t* src, std::size_t src_size,
+                                  ByteBuffer& out, std::size_t max_size);
+
 }  // namespace balins::bag

@@ -58,6 +58,7 @@ int bagInfo(const std::string& path) {
   std::printf("size:         %s (%llu bytes)\n", humanSize(static_cast<double>(bag.fileSize())).c_str(),
               static_cast<unsigned long long>(bag.fileSize()));
   std::printf("messages:     %llu\n", static_cast<unsigned long long>(bag.messageCount()));
+  std::printf("index:        %s\n", bag.recovery().summary(bag.fileSize()).c_str());
 
   struct Compression {
     std::size_t chunks = 0;

@@ -134,6 +134,7 @@ double feedBag(const RunArguments& a, Estimator& estimator) {
     throw std::invalid_argument("a bag input needs --lidar-topic and --imu-topic");
   }
   bag::BagReader reader(a.input);
+  if (reader.recovery().used) std::fprintf(stderr, "  WARNING %s\n", reader.recovery().summary(reader.fileSize()).c_str());
   bag::MessageStream stream = reader.messages({a.lidar_topic, a.imu_topic});
   bag::ImuDecodeOptions imu_options;
   if (a.accel_unit == "g") {

@@ -1,0 +1,254 @@
+// Test helper: cutting bags like a recording that ended without closing,
+// and checking what the reader returns (tests/tools/test_bag_cut*.cpp). The
+// expected messages come from a walk of the intact file written here,
+// independent of the reader: for uncompressed bags every message and its
+// record's end; for compressed ones the chunks' extents and the reader's own
+// messages of the intact bag.
+#pragma once
+
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tests/tools/test_bag_files.h"
+#include "tools/bag/bag_reader.h"
+
+namespace balins::bag::test {
+
+
+inline const std::string kCutTmp = std::string(BALINS_TEST_TMP_DIR) + "/cut_";
+
+std::uint32_t u32At(const std::vector<std::uint8_t>& b, std::uint64_t at) {
+  std::uint32_t v;
+  std::memcpy(&v, &b[at], 4);
+  return v;
+}
+
+// A record of the file or of an uncompressed chunk: [begin, end), its
+// header fields and its data.
+struct Record {
+  std::uint64_t begin = 0, end = 0, data_at = 0;
+  std::uint32_t data_length = 0;
+  std::map<std::string, std::string> fields;
+  std::uint8_t op() const { return static_cast<std::uint8_t>(fields.at("op")[0]); }
+};
+
+Record recordAt(const std::vector<std::uint8_t>& b, std::uint64_t at) {
+  Record r;
+  r.begin = at;
+  const std::uint32_t header_length = u32At(b, at);
+  for (std::uint64_t p = at + 4; p < at + 4 + header_length;) {
+    const std::uint32_t n = u32At(b, p);
+    const std::string field(b.begin() + static_cast<std::ptrdiff_t>(p + 4), b.begin() + static_cast<std::ptrdiff_t>(p + 4 + n));
+    const std::size_t eq = field.find('=');
+    r.fields[field.substr(0, eq)] = field.substr(eq + 1);
+    p += 4 + n;
+  }
+  r.data_length = u32At(b, at + 4 + header_length);
+  r.data_at = at + 8 + header_length;
+  r.end = r.data_at + r.data_length;
+  return r;
+}
+
+std::uint32_t fieldU32(const Record& r, const char* name) {
+  std::uint32_t v;
+  std::memcpy(&v, r.fields.at(name).data(), 4);
+  return v;
+}
+
+struct Message {
+  std::string topic;
+  std::uint64_t time_ns = 0;
+  std::vector<std::uint8_t> data;
+  std::uint64_t end = 0;  // file offset where its record ends (uncompressed bags)
+  bool operator==(const Message& o) const { return topic == o.topic && time_ns == o.time_ns && data == o.data; }
+};
+
+// Record boundaries and messages of a bag, walked independently of the reader.
+struct Layout {
+  std::vector<std::uint64_t> boundaries;  // every record end, file offsets (inside uncompressed chunks too)
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> chunks;  // [begin, end) of each chunk record
+  std::vector<Message> messages;  // uncompressed chunks only, file order
+};
+
+Layout walk(const std::vector<std::uint8_t>& b) {
+  Layout l;
+  std::map<std::uint32_t, std::string> topics;
+  for (std::uint64_t at = 13; at < b.size();) {
+    const Record r = recordAt(b, at);
+    if (r.op() == 0x05) {
+      l.chunks.emplace_back(r.begin, r.end);
+      if (r.fields.at("compression") == "none") {
+        for (std::uint64_t p = r.data_at; p < r.end;) {
+          const Record inner = recordAt(b, p);
+          if (inner.op() == 0x07) topics[fieldU32(inner, "conn")] = inner.fields.at("topic");
+          if (inner.op() == 0x02) {
+            Message m;
+            m.topic = topics.at(fieldU32(inner, "conn"));
+            std::uint32_t t[2];
+            std::memcpy(t, inner.fields.at("time").data(), 8);
+            m.time_ns = t[0] * 1000000000ull + t[1];
+            m.data.assign(b.begin() + static_cast<std::ptrdiff_t>(inner.data_at), b.begin() + static_cast<std::ptrdiff_t>(inner.end));
+            m.end = inner.end;
+            l.messages.push_back(m);
+          }
+          l.boundaries.push_back(inner.end);
+          p = inner.end;
+        }
+      }
+    }
+    l.boundaries.push_back(r.end);
+    at = r.end;
+  }
+  std::sort(l.boundaries.begin(), l.boundaries.end());
+  return l;
+}
+
+// What the reader returns; empty when it refuses the file (then it must
+// be a BagError naming the file).
+std::vector<Message> readMessages(const std::string& path) {
+  std::vector<Message> out;
+  try {
+    BagReader bag(path);
+    auto stream = bag.messages();
+    BagMessage m;
+    while (stream.next(m)) {
+      out.push_back({m.connection->topic, m.time.toNsec(), std::vector<std::uint8_t>(m.data, m.data + m.size), 0});
+    }
+  } catch (const BagError& e) {
+    CHECK(std::string(e.what()).find(path) != std::string::npos);
+    out.clear();
+  }
+  return out;
+}
+
+// The messages whose records end at or before `cut`, in the reader's order
+// (time; ties in file order).
+std::vector<const Message*> expectedBefore(const Layout& l, std::uint64_t cut) {
+  std::vector<const Message*> kept;
+  for (const Message& m : l.messages) {
+    if (m.end <= cut) kept.push_back(&m);
+  }
+  std::stable_sort(kept.begin(), kept.end(), [](const Message* a, const Message* b) { return a->time_ns < b->time_ns; });
+  return kept;
+}
+
+// The reader returns exactly `expected` from path (a refusal, a BagError
+// naming the file, counts as no message).
+void checkReads(const std::string& path, const std::vector<const Message*>& expected) {
+  std::size_t i = 0;
+  try {
+    BagReader bag(path);
+    auto stream = bag.messages();
+    BagMessage m;
+    while (stream.next(m)) {  // plain comparisons: millions of messages over all cuts
+      if (i == expected.size()) FAIL("more messages than the " << expected.size() << " expected");
+      const Message& e = *expected[i];
+      if (m.connection->topic != e.topic || m.time.toNsec() != e.time_ns || m.size != e.data.size() ||
+          !std::equal(e.data.begin(), e.data.end(), m.data)) {
+        FAIL("message " << i << " differs: " << m.connection->topic << " at " << m.time.toNsec() << " ns, "
+                        << m.size << " bytes; expected " << e.topic << " at " << e.time_ns << " ns, "
+                        << e.data.size() << " bytes");
+      }
+      ++i;
+    }
+  } catch (const BagError& error) {
+    REQUIRE(std::string(error.what()).find(path) != std::string::npos);
+  }
+  REQUIRE(i == expected.size());
+}
+
+void writeCut(const std::vector<std::uint8_t>& b, std::uint64_t cut, const std::string& path) {
+  writeFileBytes(path, std::vector<std::uint8_t>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(cut)));
+}
+
+// The cuts longest first, each made by truncating one copy further (no
+// rewrite of the file per cut).
+template <class Check>
+void forEachCut(const std::vector<std::uint8_t>& b, std::vector<std::uint64_t> cuts, const std::string& path,
+                Check check) {
+  std::sort(cuts.rbegin(), cuts.rend());
+  writeFileBytes(path, b);
+  for (const std::uint64_t cut : cuts) {
+    REQUIRE(::truncate(path.c_str(), static_cast<off_t>(cut)) == 0);
+    INFO("cut to " << cut << " bytes");
+    check(cut);
+  }
+}
+
+// Uncompressed bag: cut at the given lengths, the messages returned are
+// exactly those whose records are whole.
+void checkUncompressedCuts(const std::string& source, const std::vector<std::uint64_t>& cuts) {
+  const std::vector<std::uint8_t> bytes = readFileBytes(source);
+  const Layout layout = walk(bytes);
+  REQUIRE(!layout.messages.empty());
+  // The independent walk sees what the reader sees in the intact bag.
+  checkReads(source, expectedBefore(layout, bytes.size()));
+  const std::string path = kCutTmp + source.substr(source.find_last_of('/') + 1);
+  INFO(source);
+  forEachCut(bytes, cuts, path, [&](std::uint64_t cut) { checkReads(path, expectedBefore(layout, cut)); });
+}
+
+std::vector<std::uint64_t> randomInside(const std::vector<std::uint8_t>& bytes, std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<std::uint64_t> cuts;
+  for (std::size_t i = 0; i < n; ++i) cuts.push_back(std::uniform_int_distribution<std::uint64_t>(1, bytes.size() - 1)(rng));
+  return cuts;
+}
+
+// Every k-th of the boundaries (k = 1: all), and the last one.
+std::vector<std::uint64_t> boundaries(const std::string& source, std::size_t stride) {
+  const Layout l = walk(readFileBytes(source));
+  std::vector<std::uint64_t> cuts;
+  for (std::size_t i = 0; i < l.boundaries.size(); i += stride) cuts.push_back(l.boundaries[i]);
+  cuts.push_back(l.boundaries.back() - 1);
+  return cuts;
+}
+
+// Compressed bag: a cut after a chunk's record keeps exactly the messages of
+// the chunks before it; a cut inside a chunk keeps those and at most the
+// cut chunk's (the part of its data that decodes).
+void checkCompressedCuts(const std::string& source, std::size_t random_cuts, std::uint64_t seed) {
+  const std::vector<std::uint8_t> bytes = readFileBytes(source);
+  const Layout layout = walk(bytes);
+  const std::vector<Message> all = readMessages(source);
+  REQUIRE(!all.empty());
+  BagReader intact(source);
+  REQUIRE(intact.chunks().size() == layout.chunks.size());
+  const auto countBefore = [&](std::uint64_t cut) {
+    std::uint64_t n = 0;
+    for (std::size_t k = 0; k < layout.chunks.size(); ++k) n += layout.chunks[k].second <= cut ? intact.chunks()[k].message_count : 0;
+    return n;
+  };
+  const auto countUpTo = [&](std::uint64_t cut) {
+    std::uint64_t n = 0;
+    for (std::size_t k = 0; k < layout.chunks.size(); ++k) n += layout.chunks[k].first < cut ? intact.chunks()[k].message_count : 0;
+    return n;
+  };
+  const std::string path = kCutTmp + source.substr(source.find_last_of('/') + 1);
+  std::vector<std::uint64_t> cuts;
+  for (const auto& chunk : layout.chunks) cuts.push_back(chunk.second);
+  for (std::uint64_t c : randomInside(bytes, random_cuts, seed)) cuts.push_back(c);
+  INFO(source);
+  forEachCut(bytes, cuts, path, [&](std::uint64_t cut) {
+    const std::vector<Message> got = readMessages(path);
+    CHECK(got.size() >= countBefore(cut));
+    CHECK(got.size() <= countUpTo(cut));
+    // A subsequence of the intact bag's messages, in the same order.
+    std::size_t j = 0;
+    for (const Message& m : got) {
+      while (j < all.size() && !(all[j] == m)) ++j;
+      REQUIRE(j < all.size());
+      ++j;
+    }
+  });
+}
+
+}  // namespace balins::bag::test
