@@ -51,6 +51,35 @@ const EstimatorOptions& validated(const EstimatorOptions& options) {
   return options;
 }
 
+// The IMU stream as the buffer, the INS and the preintegration accept it:
+// steps up to imu_max_bridged_gap (the estimator decides about longer
+// steps than imu_max_gap before a sample goes in).
+EstimatorOptions acceptingBridgedGaps(const EstimatorOptions& o) {
+  EstimatorOptions b = o;
+  b.imu_max_gap = o.imu_max_bridged_gap;
+  return b;
+}
+
+// Largest per-axis std of the gyro and accelerometer over the samples of the
+// last `span` seconds: how far the rates stray from a line over that time.
+void rateSpread(const std::deque<ImuSample>& samples, double span, double* gyro_std, double* accel_std) {
+  Eigen::Vector3d g_sum = Eigen::Vector3d::Zero(), g_sq = g_sum, a_sum = g_sum, a_sq = g_sum;
+  int n = 0;
+  for (auto it = samples.rbegin(); it != samples.rend() && it->t >= samples.back().t - span; ++it, ++n) {
+    g_sum += it->gyro;
+    g_sq += it->gyro.cwiseAbs2();
+    a_sum += it->accel;
+    a_sq += it->accel.cwiseAbs2();
+  }
+  *gyro_std = *accel_std = 0.0;
+  if (n < 2) return;
+  const auto stdOf = [n](const Eigen::Vector3d& sum, const Eigen::Vector3d& sq) {
+    return std::sqrt(std::max(0.0, ((sq - sum.cwiseAbs2() / n) / (n - 1)).maxCoeff()));
+  };
+  *gyro_std = stdOf(g_sum, g_sq);
+  *accel_std = stdOf(a_sum, a_sq);
+}
+
 StaticInitOptions initOptions(const EstimatorOptions& o) {
   StaticInitOptions s = o.initialization;
   const ImuNoise noise = toSi(o.imu_noise);
@@ -60,6 +89,16 @@ StaticInitOptions initOptions(const EstimatorOptions& o) {
   s.earth_rate_w = earthRateInWorld(o.earth_rotation);
   s.stream.max_gap = o.imu_max_gap;
   return s;
+}
+
+// The largest side of the box around a frame's points (m).
+double extent(const LidarFrame& f) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const LidarPoint& p : f.points) {
+    lo = lo.cwiseMin(p.p);
+    hi = hi.cwiseMax(p.p);
+  }
+  return (hi - lo).maxCoeff();
 }
 
 // The latest time a frame's points cover (its timestamp is the start).
@@ -77,9 +116,9 @@ double frameEnd(const LidarFrame& f) {
 struct Estimator::Impl {
   explicit Impl(const EstimatorOptions& o)
       : options(validated(o)),
-        imu_buffer(ImuStreamOptions{o.imu_max_gap}),
+        imu_buffer(ImuStreamOptions{o.imu_max_bridged_gap}),
         initializer(initOptions(o)),
-        window(o),
+        window(acceptingBridgedGaps(o)),
         solver(o) {}
 
   // ---- configuration and state
@@ -132,9 +171,10 @@ struct Estimator::Impl {
   double td() const { return window.timeDelayValue(); }
 
   // ---------------------------------------------------------------- IMU
-  void addImu(const ImuSample& sample) {
+  void addImu(const ImuSample& raw) {
     const auto start = StageClock::now();
-    imu_buffer.push(sample);  // throws ImuDataError on NaN / order / gap
+    const ImuSample sample = acrossGap(raw);
+    imu_buffer.push(sample);  // throws ImuDataError on NaN / order / a gap beyond imu_max_bridged_gap
     ++stats.imu_samples;
     if (!initialized) {
       addInitializationSample(sample);
@@ -145,6 +185,28 @@ struct Estimator::Impl {
     processPendingFrames();
     trimImuBuffer();
     stats.time_total += secondsSince(start);
+  }
+
+  // A step longer than imu_max_gap and up to imu_max_bridged_gap (longer
+  // ones are left to the buffer, which throws): reported; after the
+  // initialization bridged, the sample carrying the spread of the last
+  // second's rates as the std of the missing ones; before it the still
+  // detection starts again (a still period must have no hole).
+  ImuSample acrossGap(const ImuSample& sample) {
+    ImuSample s = sample;
+    if (imu_buffer.empty() || !std::isfinite(sample.t)) return s;
+    const double last = imu_buffer.backTime(), gap = sample.t - last;
+    if (!(gap > options.imu_max_gap) || gap > options.imu_max_bridged_gap) return s;
+    const std::string what = "no IMU sample for " + fmt(gap) + " s after t=" + fmt(last, 6) + " s";
+    if (!initialized) {
+      initializer = StaticInitializer(initOptions(options));
+      emit(EventKind::kImuGap, sample.t, what + ": the static initialization starts again");
+      return s;
+    }
+    rateSpread(imu_buffer.samples(), 1.0, &s.bridged_gyro_std, &s.bridged_accel_std);
+    emit(EventKind::kImuGap, sample.t, what + ": bridged, the missing rates taken as the line between the samples"
+         " with std " + fmt(s.bridged_gyro_std, 4) + " rad/s, " + fmt(s.bridged_accel_std, 3) + " m/s^2");
+    return s;
   }
 
   void addInitializationSample(const ImuSample& sample) {
@@ -168,7 +230,7 @@ struct Estimator::Impl {
     InsOptions io;
     io.gravity_w = gravityInWorld(options.gravity);
     io.earth_rate_w = earthRateInWorld(options.earth_rotation);
-    io.stream.max_gap = options.imu_max_gap;
+    io.stream.max_gap = options.imu_max_bridged_gap;
     io.buffer_duration = options.imu_buffer_duration;
     ins = std::make_unique<InsMechanization>(io, r.state, r.sample_at_state);
     initialized = true;
@@ -208,25 +270,34 @@ struct Estimator::Impl {
   // ---------------------------------------------------------------- LiDAR frames
   void addLidarFrame(const LidarFrame& frame) {
     const auto start = StageClock::now();
+    ++stats.frames_received;
     if (!std::isfinite(frame.timestamp)) {
-      throw std::invalid_argument("LiDAR frame " + std::to_string(stats.frames_received) +
-                                  " (0-based) has a non-finite timestamp");
+      ++stats.frames_dropped;
+      emit(EventKind::kFrameDropped, has_frame ? last_frame_timestamp : 0.0,
+           "LiDAR frame " + std::to_string(stats.frames_received - 1) + " (0-based) dropped: non-finite timestamp");
+    } else if (has_frame && frame.timestamp <= last_frame_timestamp) {
+      dropFrame(frame.timestamp, std::string(frame.timestamp == last_frame_timestamp ? "a duplicate" : "it goes back") +
+                                     " of the previous frame at t=" + fmt(last_frame_timestamp, 6) + " s");
+    } else {
+      acceptFrame(frame);
     }
-    if (has_frame && frame.timestamp <= last_frame_timestamp) {
-      throw std::invalid_argument("LiDAR frame at t=" + fmt(frame.timestamp, 6) +
-                                  " s is not after the previous frame at t=" + fmt(last_frame_timestamp, 6) +
-                                  " s (frames must be in time order)");
+    stats.time_total += secondsSince(start);
+  }
+
+  void acceptFrame(const LidarFrame& frame) {
+    if (has_frame && frame.timestamp - last_frame_timestamp > options.failure.max_lidar_gap) {
+      emit(EventKind::kLidarGap, frame.timestamp,
+           "no LiDAR frame for " + fmt(frame.timestamp - last_frame_timestamp) + " s after t=" +
+               fmt(last_frame_timestamp, 6) + " s: the INS alone carried the state");
     }
     has_frame = true;
     last_frame_timestamp = frame.timestamp;
-    ++stats.frames_received;
     if (frame.points.empty()) {
       dropFrame(frame.timestamp, "empty frame");
     } else {
       pending_frames.push_back(frame);
       processPendingFrames();
     }
-    stats.time_total += secondsSince(start);
   }
 
   void dropFrame(double t, const std::string& why) {
@@ -268,6 +339,13 @@ struct Estimator::Impl {
     const LidarFrame filtered = preprocessFrame(raw, options.preprocess, &pstats);
     if (filtered.points.empty()) {
       dropFrame(raw.timestamp, "no point left after filtering (" + pstats.summary() + ")");
+      return;
+    }
+    if (extent(filtered) < options.map.voxel_size) {
+      // A faulty sensor's burst: every point at one spot is no geometry, and
+      // it would be taken for a plane's neighbours.
+      dropFrame(raw.timestamp, "its " + std::to_string(filtered.points.size()) + " points lie within " +
+                                   fmt(extent(filtered)) + " m of each other");
       return;
     }
     const Eigen::Isometry3d Tbr = window.T_b_r();

@@ -23,13 +23,17 @@
 //   estimator.finish();                          // flushes the window's states
 //
 // Inputs:
-//   ImuSample: t in s (IMU clock, strictly increasing, gaps <= imu_max_gap),
+//   ImuSample: t in s (IMU clock, strictly increasing, gaps <= imu_max_gap;
+//     a gap up to imu_max_bridged_gap is bridged with a kImuGap event),
 //     gyro in rad/s and specific force in m/s^2, in the IMU frame b (any
 //     right-handed axes). Convert units before (imu/imu_input.h toSiUnits).
 //   LidarFrame: timestamp = the frame's start time on the LiDAR clock, points
 //     in the LiDAR frame r with per-point time offsets (s); frames in time
-//     order. A frame is processed once the IMU covers its end time + t_d, so
-//     frames and samples may arrive in any interleaving.
+//     order (a duplicate, one that goes back in time or one with a
+//     non-finite timestamp is dropped with a kFrameDropped event; a frame
+//     after an outage longer than failure.max_lidar_gap gives kLidarGap). A
+//     frame is processed once the IMU covers its end time + t_d, so frames
+//     and samples may arrive in any interleaving.
 // Outputs (IMU clock, world frame w: gravity-aligned z up, origin and yaw of
 // the IMU at initialization):
 //   - RealtimePose for every IMU sample after initialization (callback or
@@ -38,7 +42,8 @@
 //     flushed by finish());
 //   - CalibrationEstimate after every window solve;
 //   - EstimatorEvent for initialization, dropped frames, degenerate or
-//     too-weak windows, rejected solves, t_d resets.
+//     too-weak windows, rejected solves, t_d resets, bridged IMU gaps,
+//     LiDAR outages.
 // Each output goes to its callback if one is set, otherwise into a queue that
 // the take*() methods empty. Callbacks run synchronously inside addImu /
 // addLidarFrame / finish, on the caller's thread.
@@ -46,9 +51,9 @@
 // Thread-safety: an Estimator is NOT thread-safe; call all methods from one
 // thread (or serialize them). Different Estimator objects are independent.
 // Ownership: the estimator copies every input; outputs are values.
-// Errors: bad IMU data (NaN, unordered, gap) throws ImuDataError; a LiDAR
-// frame with a non-finite timestamp, or one not after the previous frame,
-// throws std::invalid_argument naming the frame; points with a non-finite
+// Errors: bad IMU data (NaN, unordered, a gap beyond imu_max_bridged_gap)
+// throws ImuDataError; LiDAR frames out of order are dropped (above); points
+// with a non-finite
 // coordinate or time offset are removed by the preprocessing and counted
 // (a frame left empty is dropped with a kFrameDropped event that gives the
 // counts); numerical failures are events, never exceptions, and no NaN

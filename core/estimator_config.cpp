@@ -29,6 +29,7 @@ void visitImuSection(EstimatorOptions& o, Visitor& v) {
   v.real("accel_turn_on_bias_mg", o.imu_noise.accel_turn_on_bias_mg);
   v.real("gravity", o.gravity.magnitude);
   v.real("max_gap", o.imu_max_gap);
+  v.real("max_bridged_gap", o.imu_max_bridged_gap);
   v.real("buffer_duration", o.imu_buffer_duration);
   v.real("reintegration_sigma", o.reintegration_sigma);
 }
@@ -160,6 +161,7 @@ void visitFailureSection(EstimatorOptions& o, Visitor& v) {
   v.real("max_rotation_correction_deg", f.max_rotation_correction_deg);
   v.real("max_speed", f.max_speed);
   v.real("max_frame_wait", f.max_frame_wait);
+  v.real("max_lidar_gap", f.max_lidar_gap);
 }
 
 template <class Visitor>

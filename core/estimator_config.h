@@ -5,7 +5,7 @@
 //   window_size: 10
 //   imu:          {preset | arw_deg_sqrt_h, vrw_m_s_sqrt_h, gyro_bias_std_deg_h,
 //                  accel_bias_std_mgal, correlation_time_h; gravity, max_gap,
-//                  buffer_duration, reintegration_sigma}
+//                  max_bridged_gap, buffer_duration, reintegration_sigma}
 //   initialization: {window, min_still_duration, gyro_std_max, accel_std_max,
 //                  gyro_mean_max, accel_norm_tolerance, gyro_mean_change_max,
 //                  accel_mean_change_max, wait_for_motion, max_wait (0: forever)}
@@ -30,7 +30,7 @@
 //                  accel_bias_std, gyro_bias_bound_deg_h, accel_bias_bound_mgal}
 //   failure:      {min_lidar_constraints, degeneracy_eigen_ratio,
 //                  max_position_correction, max_rotation_correction_deg,
-//                  max_speed, max_frame_wait}
+//                  max_speed, max_frame_wait, max_lidar_gap}
 // Every key is optional: an absent key keeps the value of `base`. Unknown
 // keys, wrong types, bare-quaternion rotations and out-of-range values are
 // config::ConfigError naming the file, line and key path.

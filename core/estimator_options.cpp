@@ -51,6 +51,10 @@ const char* toString(EventKind kind) {
       return "solve_rejected";
     case EventKind::kTimeDelayReset:
       return "time_delay_reset";
+    case EventKind::kImuGap:
+      return "imu_gap";
+    case EventKind::kLidarGap:
+      return "lidar_gap";
   }
   return "?";
 }
@@ -119,6 +123,9 @@ void validate(const EstimatorOptions& o) {
   require(positive(o.failure.max_rotation_correction_deg), "failure.max_rotation_correction_deg", "must be > 0");
   require(positive(o.failure.max_speed), "failure.max_speed", "must be > 0");
   require(positive(o.failure.max_frame_wait), "failure.max_frame_wait", "must be > 0");
+  require(positive(o.failure.max_lidar_gap), "failure.max_lidar_gap", "must be > 0");
+  require(o.imu_max_bridged_gap >= o.imu_max_gap && std::isfinite(o.imu_max_bridged_gap), "imu_max_bridged_gap",
+          "must be finite and >= imu.max_gap");
   require(o.query.point_filter_num >= 1, "query.point_filter_num", "must be >= 1");
   require(positive(o.query.voxel_size), "query.voxel_size", "must be > 0");
   require(positive(o.map.voxel_size), "map.voxel_size", "must be > 0");

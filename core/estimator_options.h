@@ -173,6 +173,9 @@ struct FailureOptions {
   // Frames waiting for IMU data: a frame older than this behind the newest
   // IMU sample that still cannot be processed is dropped (and reported).
   double max_frame_wait = 2.0;           // s
+  // A LiDAR frame more than this after the previous one ends an outage
+  // (event lidar_gap): the INS alone carried the state across it.
+  double max_lidar_gap = 1.0;            // s
 };
 
 struct EstimatorOptions {
@@ -186,7 +189,14 @@ struct EstimatorOptions {
   // imu_noise beyond these values (a BMI088's 1 deg/s zero-rate offset
   // would otherwise fail 2 deg/s in one part of twenty).
   StaticInitOptions initialization;
-  double imu_max_gap = 0.05;           // s, a larger gap between IMU samples is an error
+  double imu_max_gap = 0.05;           // s, a larger gap between IMU samples is bridged or an error
+  // s, a gap between imu_max_gap and this is bridged (event imu_gap): the
+  // INS and the preintegration integrate across it, with the covariance of
+  // the missing rates added (ImuSample::bridged_*_std); a longer gap throws
+  // ImuDataError. 0.5 s: a driver that drops samples for a moment, not a
+  // sensor that stopped; a dropped 0.5 s at 1 m/s^2 of unknown acceleration
+  // is 12 cm, which the LiDAR factors still pull back.
+  double imu_max_bridged_gap = 0.5;
   double imu_buffer_duration = 5.0;    // s of IMU history kept for deskewing and re-propagation
   double reintegration_sigma = 6.0;    // preintegration re-integrated when a bias moved more (bias stds)
   // ---- LiDAR front end

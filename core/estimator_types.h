@@ -64,6 +64,8 @@ enum class EventKind {
   kDegenerate,         // LiDAR constraints degenerate along some direction (corridor)
   kSolveRejected,      // diverging / failed solve: states restored to the INS prior
   kTimeDelayReset,     // |t_d| beyond the reset threshold: t_d set to 0
+  kImuGap,             // IMU samples missing for longer than imu_max_gap: bridged (or initialization restarted)
+  kLidarGap,           // no LiDAR frame for longer than failure.max_lidar_gap: the INS alone carried the state
 };
 const char* toString(EventKind kind);
 

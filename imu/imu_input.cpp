@@ -89,6 +89,10 @@ ImuSample interpolateSample(const ImuSample& a, const ImuSample& b, double t) {
   const double alpha = span > 0.0 ? (t - a.t) / span : 0.0;
   s.gyro = (1.0 - alpha) * a.gyro + alpha * b.gyro;
   s.accel = (1.0 - alpha) * a.accel + alpha * b.accel;
+  if (alpha > 0.0) {  // the part of a bridged step up to t is bridged too
+    s.bridged_gyro_std = b.bridged_gyro_std;
+    s.bridged_accel_std = b.bridged_accel_std;
+  }
   return s;
 }
 

@@ -111,9 +111,12 @@ void Preintegrator::integrateStep(const ImuSample& a, const ImuSample& b) {
   G.block<3, 3>(Idx::kPhi, 0) = Jr;
   G.block<3, 3>(Idx::kBg, 6) = I;
   G.block<3, 3>(Idx::kBa, 9) = I;
+  // A bridged step (missing samples) adds the error of the line between a
+  // and b, fully correlated over the step (ImuSample::bridged_*_std).
+  const double bridged_angle = b.bridged_gyro_std * dt, bridged_vel = b.bridged_accel_std * dt;
   Eigen::Matrix<double, 12, 1> q;
-  q << Eigen::Vector3d::Constant(n.gyro_noise_density * n.gyro_noise_density * dt),
-      Eigen::Vector3d::Constant(n.accel_noise_density * n.accel_noise_density * dt),
+  q << Eigen::Vector3d::Constant(n.gyro_noise_density * n.gyro_noise_density * dt + bridged_angle * bridged_angle),
+      Eigen::Vector3d::Constant(n.accel_noise_density * n.accel_noise_density * dt + bridged_vel * bridged_vel),
       Eigen::Vector3d::Constant(2.0 * n.gyro_bias_std * n.gyro_bias_std / n.correlation_time * dt),
       Eigen::Vector3d::Constant(2.0 * n.accel_bias_std * n.accel_bias_std / n.correlation_time * dt);
   m.covariance = Fc * m.covariance * Fc.transpose() + G * q.asDiagonal() * G.transpose();

@@ -19,7 +19,8 @@
 //   dphi'  = Exp(phi_k)^T dphi - Jr(phi_k) dt dbg
 //   dbg'   = (1 - dt/tau) dbg,  dba' = (1 - dt/tau) dba          (covariance only)
 // Noise per step: angle increment var sigma_g^2 dt, velocity increment var
-// sigma_a^2 dt (entering like dbg dt / dba dt), bias driving var
+// sigma_a^2 dt (entering like dbg dt / dba dt; a step across missing samples
+// adds (s_g dt)^2 and (s_a dt)^2, ImuSample::bridged_*_std), bias driving var
 // 2 sigma_b^2 dt / tau (Gauss-Markov in the covariance). The bias Jacobians
 // d(dp, dv, dphi)/d(bg, ba) are propagated with the same F but with the bias
 // held constant (the residual models the bias as a random walk).

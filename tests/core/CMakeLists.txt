@@ -17,6 +17,11 @@ if(TARGET balins_sim AND TARGET balins_dataset)
     LIBS balins_core balins_sim balins_dataset balins_dataset_feed balins_eval)
   target_compile_definitions(test_core_e2e PRIVATE BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(test_core_e2e PRIVATE ${PROJECT_SOURCE_DIR})
+  balins_add_test(test_core_faults SLOW
+    SOURCES test_estimator_faults.cpp
+    LIBS balins_core balins_sim balins_dataset balins_dataset_feed balins_eval)
+  target_compile_definitions(test_core_faults PRIVATE BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(test_core_faults PRIVATE ${PROJECT_SOURCE_DIR})
   balins_add_test(test_core_calibration SLOW
     SOURCES test_estimator_calibration.cpp
     LIBS balins_core balins_sim balins_dataset balins_dataset_feed balins_eval)

@@ -55,7 +55,7 @@ TEST_CASE("invalid options are rejected naming the field", "[core][api]") {
   CHECK_THROWS_WITH(Estimator(o), Catch::Matchers::Contains("deskew_pose_step"));
 }
 
-TEST_CASE("bad IMU and LiDAR input raises errors naming the times", "[core][api]") {
+TEST_CASE("bad IMU input raises errors naming the times; frames out of order are dropped events", "[core][api]") {
   Estimator e;
   e.addImu(stillSample(0.0));
   e.addImu(stillSample(0.005));
@@ -64,17 +64,28 @@ TEST_CASE("bad IMU and LiDAR input raises errors naming the times", "[core][api]
   ImuSample nan_sample = stillSample(0.01);
   nan_sample.gyro.x() = std::nan("");
   CHECK_THROWS_AS(e.addImu(nan_sample), ImuDataError);
-  CHECK_THROWS_AS(e.addImu(stillSample(1.0)), ImuDataError);  // gap > 0.05 s
+  CHECK_THROWS_AS(e.addImu(stillSample(1.0)), ImuDataError);  // gap > imu_max_bridged_gap (0.5 s)
+  e.takeEvents();
   LidarFrame f;
   f.timestamp = 0.1;
   f.points.push_back(LidarPoint{});
   e.addLidarFrame(f);
   LidarFrame earlier = f;
   earlier.timestamp = 0.05;
-  CHECK_THROWS_WITH(e.addLidarFrame(earlier), Catch::Matchers::Contains("0.050000"));
+  e.addLidarFrame(earlier);
+  e.addLidarFrame(f);  // duplicate
   LidarFrame bad = f;
   bad.timestamp = std::nan("");
-  CHECK_THROWS_AS(e.addLidarFrame(bad), std::invalid_argument);
+  e.addLidarFrame(bad);
+  std::vector<std::string> messages;
+  for (const EstimatorEvent& ev : e.takeEvents()) {
+    if (ev.kind == EventKind::kFrameDropped) messages.push_back(ev.message);
+  }
+  REQUIRE(messages.size() == 3);
+  CHECK_THAT(messages[0], Catch::Matchers::Contains("0.050000") && Catch::Matchers::Contains("goes back"));
+  CHECK_THAT(messages[1], Catch::Matchers::Contains("duplicate"));
+  CHECK_THAT(messages[2], Catch::Matchers::Contains("non-finite timestamp"));
+  CHECK(e.statistics().frames_dropped == 3);
 }
 
 TEST_CASE("initialization that cannot finish is reported and produces no pose", "[core][api]") {

@@ -191,3 +191,32 @@ TEST_CASE("preintegration rejects bad samples with the offending times", "[imu][
   CHECK_THROWS_WITH(pre.addSample(b), Catch::Contains("out of order"));
   CHECK(pre.samples().size() == 1);  // nothing was integrated
 }
+
+TEST_CASE("preintegration: a bridged step adds (s dt)^2 to its angle and velocity increments' variances",
+          "[imu][preintegration]") {
+  // One 0.3 s step without rotation: dphi and dv take the increments' noise
+  // through identity blocks (Jr(0) = I, R = I), so the covariance grows by
+  // exactly the bridged terms (dv: and the angle term through [dvel]x), and
+  // the mean is unchanged.
+  PreintegrationOptions o;
+  o.stream.max_gap = 0.5;
+  ImuSample a, b;
+  b.t = 0.3;
+  a.accel = b.accel = Eigen::Vector3d(0.5, 0.0, 9.8);
+  const Preintegrator plain = preintegrate({a, b}, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), o);
+  b.bridged_gyro_std = 0.02;   // rad/s
+  b.bridged_accel_std = 0.4;   // m/s^2
+  const Preintegrator bridged = preintegrate({a, b}, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), o);
+  using Idx = PreintegrationIndex;
+  const Matrix15d d = bridged.result().covariance - plain.result().covariance;
+  const double angle = 0.02 * 0.3, vel = 0.4 * 0.3;
+  CHECK((d.block<3, 3>(Idx::kPhi, Idx::kPhi) - angle * angle * Eigen::Matrix3d::Identity()).norm() < 1e-15);
+  // dv also takes the angle noise through -1/2 [dvel]x (the header's Gv_theta).
+  const Eigen::Matrix3d Gv_theta = -0.5 * skew(a.accel * 0.3);
+  const Eigen::Matrix3d expected_vv = vel * vel * Eigen::Matrix3d::Identity() + angle * angle * Gv_theta * Gv_theta.transpose();
+  CHECK((d.block<3, 3>(Idx::kV, Idx::kV) - expected_vv).norm() < 1e-12);
+  CHECK((bridged.result().dv - plain.result().dv).norm() == 0.0);
+  // The part of a bridged step up to an interpolated time is bridged too.
+  CHECK(interpolateSample(a, b, 0.1).bridged_accel_std == 0.4);
+  CHECK(interpolateSample(b, a, 0.3).bridged_accel_std == 0.0);
+}
