@@ -55,6 +55,17 @@ if(TARGET balins_run_results)
     target_compile_definitions(test_run_interrupt PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
                                BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(test_run_interrupt balins)
+    if(TARGET balins_bag)
+      balins_add_test(test_run_fuzz SOURCES test_run_fuzz.cpp LIBS balins_bag)
+      target_compile_definitions(test_run_fuzz PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
+                                 BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                 BALINS_BAG_WRITER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/write_test_bags.py")
+      add_dependencies(test_run_fuzz balins)
+      balins_add_test(test_run_fuzz_dataset SLOW SOURCES test_run_fuzz_dataset.cpp LIBS balins_bag)
+      target_compile_definitions(test_run_fuzz_dataset PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
+                                 BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      add_dependencies(test_run_fuzz_dataset balins)
+    endif()
   endif()
 endif()
 

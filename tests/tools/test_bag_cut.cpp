@@ -6,11 +6,11 @@
 #include <catch2/catch.hpp>
 
 #include "tests/tools/bag_cut_check.h"
+#include "tests/tools/written_bags.h"
 
 using namespace balins::bag;
 using namespace balins::bag::test;
 
-std::string writtenBagDir();  // test_bag_python.cpp
 
 TEST_CASE("Cut bag: every byte length of the three-chunk bag gives exactly the whole records' messages",
           "[bag][cut]") {

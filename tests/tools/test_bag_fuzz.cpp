@@ -12,6 +12,7 @@
 #include <random>
 
 #include "tests/tools/test_bag_files.h"
+#include "tests/tools/written_bags.h"
 #include "tools/bag/bag_reader.h"
 #include "tools/bag/imu_decoder.h"
 #include "tools/bag/lidar_frame_decoder.h"
@@ -19,7 +20,6 @@
 using namespace balins::bag;
 using balins::bag::test::kRealBagDir;
 
-std::string writtenBagDir();  // test_bag_python.cpp: writes the python3-rosbag bags once
 
 namespace {
 

@@ -7,11 +7,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <cstdlib>
 #include <map>
-#include <mutex>
 #include <string>
 
+#include "tests/tools/written_bags.h"
 #include "tools/bag/bag_reader.h"
 #include "tools/bag/imu_decoder.h"
 #include "tools/bag/lidar_frame_decoder.h"
@@ -30,22 +29,6 @@ constexpr double kAbsTimeTol = 5e-7;
 constexpr double kRelTimeTol = 1e-15;
 
 }  // namespace
-
-// Writes the python3-rosbag bags once per process (also used by the fuzz test).
-std::string writtenBagDir() {
-  static std::once_flag once;
-  static std::string dir = std::string(BALINS_TEST_TMP_DIR) + "/python_bags";
-  std::call_once(once, [] {
-    const std::string cmd = "mkdir -p '" + dir + "' && /usr/bin/python3 '" + std::string(BALINS_BAG_WRITER_SCRIPT) +
-                            "' '" + dir + "' > '" + dir + "/writer.log' 2>&1";
-    const int rc = std::system(cmd.c_str());
-    if (rc != 0) {
-      FAIL("the bag writer failed (" << rc << "); python3-rosbag, python3-sensor-msgs, python3-genpy and "
-           "python3-roslz4 are needed (tools/install_deps.sh); see " << dir << "/writer.log");
-    }
-  });
-  return dir;
-}
 
 namespace {
 

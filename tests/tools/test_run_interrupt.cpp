@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/estimator_options.h"
+#include "tests/tools/child_process.h"
 #include "tests/tools/run_result_files.h"
 #include "tools/eval/json_value.h"
 #include "tools/eval/metrics_report.h"
@@ -26,30 +27,6 @@ namespace balins {
 namespace {
 
 const std::string kTmp = std::string(BALINS_TEST_TMP_DIR) + "/run_interrupt";
-
-pid_t start(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen((kTmp + "/" + std::to_string(::getpid()) + ".stderr").c_str(), "w", stderr);
-    ::execv(argv[0], argv.data());
-    std::_Exit(127);
-  }
-  return pid;
-}
-
-int exitStatus(pid_t pid) {
-  int status = 0;
-  REQUIRE(::waitpid(pid, &status, 0) == pid);
-  REQUIRE(WIFEXITED(status));
-  return WEXITSTATUS(status);
-}
-
-int run(const std::vector<std::string>& args) { return exitStatus(start(args)); }
 
 std::size_t lineCount(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "r");
@@ -65,8 +42,8 @@ const std::string& sequence() {
   static const std::string dir = [] {
     ::mkdir(kTmp.c_str(), 0755);
     const std::string seq = kTmp + "/quick_campus";
-    REQUIRE(run({BALINS_EXECUTABLE, "simulate", "--config", std::string(BALINS_SOURCE_DIR) +
-                 "/configs/sim/quick_campus.yaml", "--seed", "1", "--out", seq}) == 0);
+    REQUIRE(test::runChild({BALINS_EXECUTABLE, "simulate", "--config", std::string(BALINS_SOURCE_DIR) +
+                 "/configs/sim/quick_campus.yaml", "--seed", "1", "--out", seq}, kTmp + "/simulate.stderr") == 0);
     return seq;
   }();
   return dir;
@@ -75,7 +52,7 @@ const std::string& sequence() {
 const std::string& referenceRun() {
   static const std::string dir = [] {
     const std::string out = kTmp + "/reference";
-    REQUIRE(run({BALINS_EXECUTABLE, "run", sequence(), "--out", out, "--quiet"}) == 0);
+    REQUIRE(test::runChild({BALINS_EXECUTABLE, "run", sequence(), "--out", out, "--quiet"}, out + ".stderr") == 0);
     return out;
   }();
   return dir;
@@ -86,7 +63,7 @@ const std::string& referenceRun() {
 // more than half of the 20 s sequence is still to come.
 void stopMidRun(const std::string& out, int signal_number, std::size_t keyframe_lines) {
   std::remove((out + "/trajectory_keyframes.txt").c_str());  // a previous test run's
-  const pid_t pid = start({BALINS_EXECUTABLE, "run", sequence(), "--out", out, "--quiet"});
+  const pid_t pid = test::startChild({BALINS_EXECUTABLE, "run", sequence(), "--out", out, "--quiet"}, out + ".stderr");
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (lineCount(out + "/trajectory_keyframes.txt") < 1 + keyframe_lines) {
     int status = 0;
@@ -95,7 +72,7 @@ void stopMidRun(const std::string& out, int signal_number, std::size_t keyframe_
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   REQUIRE(::kill(pid, signal_number) == 0);
-  CHECK(exitStatus(pid) == 128 + signal_number);
+  CHECK(test::exitStatus(pid) == 128 + signal_number);
 }
 
 // Lines [from, to) of a and b are equal.
