@@ -62,7 +62,7 @@ EstimatorOptions acceptingBridgedGaps(const EstimatorOptions& o) {
 
 // Largest per-axis std of the gyro and accelerometer over the samples of the
 // last `span` seconds: how far the rates stray from a line over that time.
-void rateSpread(const std::deque<ImuSample>& samples, double span, double* gyro_std, double* accel_std) {
+void rateSpread(const std::deque<ImuSample>& samples, double span, float* gyro_std, float* accel_std) {
   Eigen::Vector3d g_sum = Eigen::Vector3d::Zero(), g_sq = g_sum, a_sum = g_sum, a_sq = g_sum;
   int n = 0;
   for (auto it = samples.rbegin(); it != samples.rend() && it->t >= samples.back().t - span; ++it, ++n) {
@@ -71,10 +71,10 @@ void rateSpread(const std::deque<ImuSample>& samples, double span, double* gyro_
     a_sum += it->accel;
     a_sq += it->accel.cwiseAbs2();
   }
-  *gyro_std = *accel_std = 0.0;
+  *gyro_std = *accel_std = 0.0f;
   if (n < 2) return;
   const auto stdOf = [n](const Eigen::Vector3d& sum, const Eigen::Vector3d& sq) {
-    return std::sqrt(std::max(0.0, ((sq - sum.cwiseAbs2() / n) / (n - 1)).maxCoeff()));
+    return static_cast<float>(std::sqrt(std::max(0.0, ((sq - sum.cwiseAbs2() / n) / (n - 1)).maxCoeff())));
   };
   *gyro_std = stdOf(g_sum, g_sq);
   *accel_std = stdOf(a_sum, a_sq);

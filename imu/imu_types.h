@@ -14,9 +14,10 @@ struct ImuSample {
   // (core's imu_max_bridged_gap): the std (rad/s, m/s^2) by which the true
   // rates may stray from the line between the two samples. Integrators
   // use the line; the preintegration adds the increments' error, fully
-  // correlated over the step: variance (std dt)^2.
-  double bridged_gyro_std = 0.0;
-  double bridged_accel_std = 0.0;
+  // correlated over the step: variance (std dt)^2. float: a std needs no
+  // more, and the pair keeps the sample at 64 bytes (data sets hold millions).
+  float bridged_gyro_std = 0.0f;
+  float bridged_accel_std = 0.0f;
 };
 
 }  // namespace balins

@@ -204,12 +204,12 @@ TEST_CASE("preintegration: a bridged step adds (s dt)^2 to its angle and velocit
   b.t = 0.3;
   a.accel = b.accel = Eigen::Vector3d(0.5, 0.0, 9.8);
   const Preintegrator plain = preintegrate({a, b}, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), o);
-  b.bridged_gyro_std = 0.02;   // rad/s
-  b.bridged_accel_std = 0.4;   // m/s^2
+  b.bridged_gyro_std = 0.015625f;  // rad/s (2^-6 and 0.375: exact in float)
+  b.bridged_accel_std = 0.375f;    // m/s^2
   const Preintegrator bridged = preintegrate({a, b}, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), o);
   using Idx = PreintegrationIndex;
   const Matrix15d d = bridged.result().covariance - plain.result().covariance;
-  const double angle = 0.02 * 0.3, vel = 0.4 * 0.3;
+  const double angle = 0.015625 * 0.3, vel = 0.375 * 0.3;
   CHECK((d.block<3, 3>(Idx::kPhi, Idx::kPhi) - angle * angle * Eigen::Matrix3d::Identity()).norm() < 1e-15);
   // dv also takes the angle noise through -1/2 [dvel]x (the header's Gv_theta).
   const Eigen::Matrix3d Gv_theta = -0.5 * skew(a.accel * 0.3);
@@ -217,6 +217,6 @@ TEST_CASE("preintegration: a bridged step adds (s dt)^2 to its angle and velocit
   CHECK((d.block<3, 3>(Idx::kV, Idx::kV) - expected_vv).norm() < 1e-12);
   CHECK((bridged.result().dv - plain.result().dv).norm() == 0.0);
   // The part of a bridged step up to an interpolated time is bridged too.
-  CHECK(interpolateSample(a, b, 0.1).bridged_accel_std == 0.4);
+  CHECK(interpolateSample(a, b, 0.1).bridged_accel_std == 0.375f);
   CHECK(interpolateSample(b, a, 0.3).bridged_accel_std == 0.0);
 }
