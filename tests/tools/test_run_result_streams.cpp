@@ -109,4 +109,14 @@ TEST_CASE("ResultStreams: an event later than the horizon is written at once and
   CHECK(lines[2] == "5.000000 few_constraints a");
 }
 
+TEST_CASE("ResultStreams: the events still held are written when the run ends on an error", "[cli]") {
+  const std::string dir = folder("streams_error_end");
+  {
+    cli::ResultStreams s(dir, 7.0);
+    s.writeEvent(event(EventKind::kInitWaiting, 1.0, "collecting"));
+    CHECK(test::readLines(dir + "/events.txt").size() == 1);  // held: the header only
+  }  // no close(): an exception left the run
+  CHECK(test::checkEventsFile(dir + "/events.txt") == std::vector<std::string>{"init_waiting"});
+}
+
 }  // namespace balins

@@ -1,6 +1,7 @@
 #include "tools/cli/result_streams.h"
 
 #include <algorithm>
+#include <exception>
 #include <cstdio>
 #include <iomanip>
 #include <limits>
@@ -54,6 +55,15 @@ ResultStreams::ResultStreams(const std::string& dir, double event_horizon)
       event_horizon_(event_horizon),
       newest_time_(-std::numeric_limits<double>::infinity()),
       last_event_time_(-std::numeric_limits<double>::infinity()) {}
+
+ResultStreams::~ResultStreams() {
+  try {
+    releaseEvents(std::numeric_limits<double>::infinity());
+  } catch (const std::exception&) {
+    // A destructor must not throw; the write error was the disk's, and the
+    // run is ending on another error already.
+  }
+}
 
 std::string ResultStreams::eventLine(const EstimatorEvent& event) {
   std::string message = event.message;

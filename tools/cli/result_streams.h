@@ -31,6 +31,10 @@ class ResultStreams {
   // Creates (truncates) the five files in dir (which must exist) and writes
   // their headers. Throws std::runtime_error naming a file it cannot create.
   ResultStreams(const std::string& dir, double event_horizon);
+  // Writes the events still held (a run that ends on an error keeps them).
+  ~ResultStreams();
+  ResultStreams(const ResultStreams&) = delete;
+  ResultStreams& operator=(const ResultStreams&) = delete;
 
   void writeRealtime(const RealtimePose& pose);
   void writeKeyframe(const KeyframeEstimate& keyframe);
