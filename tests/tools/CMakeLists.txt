@@ -41,10 +41,12 @@ if(TARGET balins_bag)
       test_bag_python.cpp
       test_bag_fuzz.cpp
       test_bag_errors.cpp
+      test_bag_cut.cpp
       test_bag_point_time.cpp
     LIBS balins_bag)
   target_compile_definitions(test_bag PRIVATE
     BALINS_BAG_WRITER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/write_test_bags.py")
+  balins_add_test(test_bag_cut_all SLOW SOURCES test_bag_cut_all.cpp LIBS balins_bag)
 endif()
 if(TARGET balins_sim)
   balins_add_test(test_sim
@@ -56,6 +58,31 @@ if(TARGET balins_dataset)
   balins_add_test(test_dataset
     SOURCES test_dataset_io.cpp
     LIBS balins_dataset)
+endif()
+
+# The result files of `balins run` (tools/cli): streamed lines, event order;
+# and the run stopped by signals through the executable (SLOW: real runs).
+if(TARGET balins_run_results)
+  balins_add_test(test_run_results SOURCES test_run_result_streams.cpp LIBS balins_run_results)
+  target_include_directories(test_run_results PRIVATE ${PROJECT_SOURCE_DIR})
+  if(TARGET balins)
+    balins_add_test(test_run_interrupt SLOW SOURCES test_run_interrupt.cpp LIBS balins_core balins_eval)
+    target_include_directories(test_run_interrupt PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(test_run_interrupt PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
+                               BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(test_run_interrupt balins)
+    if(TARGET balins_bag)
+      balins_add_test(test_run_fuzz SOURCES test_run_fuzz.cpp LIBS balins_bag)
+      target_compile_definitions(test_run_fuzz PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
+                                 BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                 BALINS_BAG_WRITER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/write_test_bags.py")
+      add_dependencies(test_run_fuzz balins)
+      balins_add_test(test_run_fuzz_dataset SLOW SOURCES test_run_fuzz_dataset.cpp LIBS balins_bag)
+      target_compile_definitions(test_run_fuzz_dataset PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
+                                 BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      add_dependencies(test_run_fuzz_dataset balins)
+    endif()
+  endif()
 endif()
 
 # Ablation runner (tools/ablate): tables from hand-made run folders (fast), and

@@ -111,7 +111,8 @@ double feedBag(const std::string& path, const config::SensorSetup& setup, const 
   double t0 = -1.0, t_last = 0.0;
   std::size_t count = 0;
   FeedReport report{warnings, options.quiet};
-  while (stream.next(m)) {
+  if (reader.recovery().used) report.warn(reader.recovery().summary(reader.fileSize()));
+  while (!(options.stop && options.stop()) && stream.next(m)) {
     if (m.connection->topic == imu_topic) {
       const bag::ImuMessage im = bag::decodeImu(m, imu_options);
       if (t0 < 0.0) t0 = im.sample.t;

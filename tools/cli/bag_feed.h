@@ -4,6 +4,7 @@
 // unit (docs/sensor_setup.md).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,9 @@ namespace balins::cli {
 struct BagFeedOptions {
   double duration = 0.0;  // s of IMU data to use (0: all)
   bool quiet = false;     // no progress lines
+  // Polled before each message; true stops the feeding (`balins run` on
+  // SIGINT / SIGTERM).
+  std::function<bool()> stop;
 };
 
 // The PointCloud2 decoding the setup asks for.

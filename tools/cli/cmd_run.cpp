@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -23,6 +24,9 @@
 #include "tools/cli/bag_feed.h"
 #include "tools/cli/run_input.h"
 #include "tools/cli/run_sensors.h"
+#include "tools/cli/line_file.h"
+#include "tools/cli/run_recorder.h"
+#include "tools/cli/stop_signals.h"
 #include "tools/dataset/dataset.h"
 #include "tools/dataset/dataset_feed.h"
 #include "tools/eval/metrics_report.h"
@@ -52,7 +56,10 @@ const char* kRunUsage =
     "the causal INS output), trajectory_keyframes.txt (TUM, states leaving the window),\n"
     "calibration.csv (extrinsic and t_d after every solve), timings.csv (per keyframe),\n"
     "events.txt, summary.txt, run.json, and with groundtruth.txt metrics.json (ATE/ARE of the\n"
-    "real-time trajectory, format balins-eval/1) and metrics_keyframes.json.\n";
+    "real-time trajectory, format balins-eval/1) and metrics_keyframes.json (docs/result_folder.md).\n"
+    "Trajectories, calibration, timings and events are written as they are produced. SIGINT or\n"
+    "SIGTERM stops reading, flushes the window and writes every file (run.json \"interrupted\": true);\n"
+    "the exit status is then 130 or 143.\n";
 
 void makeDirectory(const std::string& dir) {
   std::string partial;
@@ -121,60 +128,8 @@ RunArguments parseArguments(int argc, char** argv) {
   return a;
 }
 
-// Everything the run collects from the estimator's outputs.
-struct RunRecorder {
-  eval::Trajectory realtime, keyframes;
-  KeyframeEstimate last_keyframe;
-  std::vector<CalibrationEstimate> calibrations;
-  std::vector<std::string> events;
-  bool quiet = false;
-
-  void attach(Estimator& e) {
-    e.setRealtimeCallback([this](const RealtimePose& p) { realtime.push_back({p.t, p.p_w_b, p.q_w_b}); });
-    e.setKeyframeCallback([this](const KeyframeEstimate& k) {
-      keyframes.push_back({k.t, k.p_w_b, k.q_w_b});
-      last_keyframe = k;
-    });
-    e.setCalibrationCallback([this](const CalibrationEstimate& c) { calibrations.push_back(c); });
-    e.setEventCallback([this](const EstimatorEvent& ev) {
-      std::ostringstream os;
-      os << std::fixed << std::setprecision(3) << ev.t << " " << toString(ev.kind) << ": " << ev.message;
-      events.push_back(os.str());
-      const bool routine = ev.kind == EventKind::kFrameDropped || ev.kind == EventKind::kInitWaiting;
-      if (!quiet && (!routine || events.size() < 20)) std::fprintf(stderr, "  %s\n", os.str().c_str());
-    });
-  }
-};
-
 void progress(bool quiet, double fraction, const std::string& what) {
   if (!quiet) std::fprintf(stderr, "  [%3.0f%%] %s\n", 100.0 * fraction, what.c_str());
-}
-
-void writeCalibrationCsv(const std::string& path, const std::vector<CalibrationEstimate>& c) {
-  std::ofstream out(path);
-  out << "t,px,py,pz,qw,qx,qy,qz,time_delay,extrinsic_free,time_delay_free\n" << std::setprecision(17);
-  for (const CalibrationEstimate& e : c) {
-    out << e.t << "," << e.p_b_r.x() << "," << e.p_b_r.y() << "," << e.p_b_r.z() << "," << e.q_b_r.w() << ","
-        << e.q_b_r.x() << "," << e.q_b_r.y() << "," << e.q_b_r.z() << "," << e.time_delay << ","
-        << e.extrinsic_free << "," << e.time_delay_free << "\n";
-  }
-  if (!out) throw std::runtime_error("cannot write " + path);
-}
-
-void writeTimingsCsv(const std::string& path, const std::vector<KeyframeTiming>& timings) {
-  std::ofstream out(path);
-  out << "keyframe,t,map_update_s,association_s,first_solve_s,outlier_culling_s,second_solve_s,"
-         "marginalization_s,total_s,first_iterations,second_iterations,lidar_factors,culled_factors,"
-         "first_termination,second_termination,held_calibration_directions\n"
-      << std::setprecision(9);
-  for (const KeyframeTiming& k : timings) {
-    out << k.keyframe << "," << std::setprecision(17) << k.t << std::setprecision(9) << "," << k.map_update << ","
-        << k.association << "," << k.first_solve << "," << k.outlier_culling << "," << k.second_solve << ","
-        << k.marginalization << "," << k.total << "," << k.first_iterations << "," << k.second_iterations << ","
-        << k.lidar_factors << "," << k.culled_factors << "," << terminationToken(k.first_termination) << ","
-        << terminationToken(k.second_termination) << "," << k.held_calibration_directions << "\n";
-  }
-  if (!out) throw std::runtime_error("cannot write " + path);
 }
 
 // The last keyframe's biases against the initial bias prior (in sigmas of
@@ -228,6 +183,15 @@ std::string convergenceSummary(const EstimatorStatistics& st, const std::vector<
      << st.converged_windows << " of " << st.solved_windows
      << " windows converged before their iteration caps (" << 100.0 * convergedFraction(st) << " %); the first step"
      << " (before the outlier culling) in " << st.first_step_converged_windows;
+  return os.str();
+}
+
+// The first lines of summary.txt after SIGINT / SIGTERM.
+std::string interruptionSummary(double duration, bool initialized) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(3) << "INTERRUPTED      by " << (stopSignal() == SIGINT ? "SIGINT" : "SIGTERM")
+     << " after " << duration << " s of data; the results cover that part"
+     << (initialized ? "" : " (the initialization had not finished: no trajectory)") << "\n";
   return os.str();
 }
 
@@ -295,31 +259,24 @@ int runRun(int argc, char** argv) {
   }
 
   Estimator estimator(options);
-  RunRecorder recorder;
-  recorder.quiet = args.quiet;
+  RunRecorder recorder(args.out, options, args.quiet);
   recorder.attach(estimator);
+  installStopHandlers();
   const auto wall_start = std::chrono::steady_clock::now();
   dataset::FeedOptions feed;
   feed.duration = args.duration;
+  feed.stop = stopRequested;
   if (!args.quiet) feed.progress = [](double fraction, const std::string& line) { progress(false, fraction, line); };
-  const double duration = is_bag ? feedBag(args.input, setup, {args.duration, args.quiet}, estimator, &warnings)
+  const double duration = is_bag ? feedBag(args.input, setup, {args.duration, args.quiet, stopRequested}, estimator, &warnings)
                                  : dataset::feedDataset(ds, estimator, feed);
   estimator.finish();
+  recorder.close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  if (!estimator.isInitialized()) {
+  const bool interrupted = stopRequested();
+  if (!estimator.isInitialized() && !interrupted) {
     throw std::runtime_error("initialization never finished: " +
-                             (recorder.events.empty() ? std::string("no IMU data") : recorder.events.back()) +
+                             (recorder.lastEvent().empty() ? std::string("no IMU data") : recorder.lastEvent()) +
                              " (the data must start with a still period; see initialization options)");
-  }
-
-  eval::writeTumTrajectory(dir + "trajectory_realtime.txt", recorder.realtime);
-  eval::writeTumTrajectory(dir + "trajectory_keyframes.txt", recorder.keyframes);
-  writeCalibrationCsv(dir + "calibration.csv", recorder.calibrations);
-  writeTimingsCsv(dir + "timings.csv", estimator.keyframeTimings());
-  {
-    std::string text;
-    for (const std::string& e : recorder.events) text += e + "\n";
-    eval::writeTextFile(dir + "events.txt", text);
   }
 
   // Table V figures: state-estimation time per keyframe, equivalent FPS.
@@ -329,6 +286,7 @@ int runRun(int argc, char** argv) {
   const double per_keyframe_ms = st.keyframes > 0 ? 1e3 * st.time_state_estimation / st.keyframes : 0.0;
   std::ostringstream summary;
   summary << std::fixed << std::setprecision(3);
+  if (interrupted) summary << interruptionSummary(duration, estimator.isInitialized());
   summary << "input            " << args.input << "\nmodel            " << toString(options.model)
           << "\nduration         " << duration << " s\nframes           " << st.frames_processed << " processed, "
           << st.frames_dropped << " dropped of " << st.frames_received << "\nkeyframes        " << st.keyframes
@@ -343,7 +301,7 @@ int runRun(int argc, char** argv) {
   summary << std::setprecision(5) << "extrinsic        p_b_r [" << cal.p_b_r.transpose() << "] m, q_wxyz ["
           << cal.q_b_r.w() << " " << cal.q_b_r.x() << " " << cal.q_b_r.y() << " " << cal.q_b_r.z()
           << "]\ntime delay       " << 1e3 * cal.time_delay << " ms\n";
-  if (!recorder.keyframes.empty()) summary << biasSummary(estimator, recorder.last_keyframe);
+  if (!recorder.keyframes().empty()) summary << biasSummary(estimator, recorder.lastKeyframe());
   for (const std::string& w : warnings) summary << "WARNING          " << w << "\n";
   double ext_rot_err = std::nan(""), ext_pos_err = std::nan(""), td_err = std::nan("");
   if (has_dataset && ds.hasTruth()) {
@@ -356,16 +314,16 @@ int runRun(int argc, char** argv) {
   }
   std::string metrics_json = "null", keyframe_json = "null";
   double ate = std::nan(""), are = std::nan(""), kf_ate = std::nan(""), kf_are = std::nan("");
-  if (has_dataset && ds.hasGroundTruth()) {
-    const eval::EvaluationResult rt = eval::evaluateTrajectory(ds.groundTruth(), recorder.realtime);
+  if (has_dataset && ds.hasGroundTruth() && recorder.realtime().size() >= 3) {  // 3: an alignment's minimum
+    const eval::EvaluationResult rt = eval::evaluateTrajectory(ds.groundTruth(), recorder.realtime());
     metrics_json = eval::evaluationToJson(rt);
-    eval::writeTextFile(dir + "metrics.json", metrics_json);
+    writeFileAtomically(dir + "metrics.json", metrics_json);
     ate = rt.ate_m.rmse;
     are = rt.are_deg.rmse;
-    if (recorder.keyframes.size() >= 3) {
-      const eval::EvaluationResult kf = eval::evaluateTrajectory(ds.groundTruth(), recorder.keyframes);
+    if (recorder.keyframes().size() >= 3) {
+      const eval::EvaluationResult kf = eval::evaluateTrajectory(ds.groundTruth(), recorder.keyframes());
       keyframe_json = eval::evaluationToJson(kf);
-      eval::writeTextFile(dir + "metrics_keyframes.json", keyframe_json);
+      writeFileAtomically(dir + "metrics_keyframes.json", keyframe_json);
       kf_ate = kf.ate_m.rmse;
       kf_are = kf.are_deg.rmse;
     }
@@ -373,9 +331,10 @@ int runRun(int argc, char** argv) {
             << kf_ate << " m / " << kf_are << " deg (SE(3)-aligned RMSE)\n"
             << alignmentSummary(rt);
   }
-  eval::writeTextFile(dir + "summary.txt", summary.str());
+  writeFileAtomically(dir + "summary.txt", summary.str());
   std::ostringstream run;
-  run << "{\n  \"format\": \"balins-run/1\",\n  \"model\": \"" << toString(options.model) << "\",\n"
+  run << "{\n  \"format\": \"balins-run/1\",\n  \"interrupted\": " << (interrupted ? "true" : "false")
+      << ",\n  \"model\": \"" << toString(options.model) << "\",\n"
       << "  \"duration_s\": " << jsonNumber(duration) << ",\n  \"frames_processed\": " << st.frames_processed
       << ",\n  \"keyframes\": " << st.keyframes << ",\n  \"state_estimation_ms_per_keyframe\": "
       << jsonNumber(per_keyframe_ms) << ",\n  \"processing_s\": " << jsonNumber(st.time_total)
@@ -389,10 +348,10 @@ int runRun(int argc, char** argv) {
       << ",\n  \"windows_converged_fraction\": " << jsonNumber(convergedFraction(st))
       << ",\n  \"lm_iterations_per_window\": " << jsonNumber(iterationsPerWindow(estimator.keyframeTimings()))
       << "\n}\n";
-  eval::writeTextFile(dir + "run.json", run.str());
+  writeFileAtomically(dir + "run.json", run.str());
   if (!args.quiet) std::fprintf(stderr, "%s", summary.str().c_str());
   std::printf("%s", summary.str().c_str());
-  return 0;
+  return stopExitStatus();
 }
 
 }  // namespace balins::cli
