@@ -25,6 +25,8 @@
 // the initial still pose.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -48,7 +50,9 @@ constexpr double kMotionStart = 3.0, kMotionEnd = 13.0;
 
 const std::string& sequenceDir() {
   static const std::string dir = [] {
-    const std::string d = std::string(BALINS_TEST_TMP_DIR) + "/faults_quick_campus";
+    // One folder per process: ctest runs each test case as its own process,
+    // in parallel, and they would otherwise write the same files at once.
+    const std::string d = std::string(BALINS_TEST_TMP_DIR) + "/faults_quick_campus_" + std::to_string(::getpid());
     sim::SimConfig c = sim::loadSimConfig(std::string(BALINS_SOURCE_DIR) + "/configs/sim/quick_campus.yaml");
     c.duration = kDuration;
     sim::simulate(c, 1, d);
