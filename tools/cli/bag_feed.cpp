@@ -116,10 +116,11 @@ double feedBag(const std::string& path, const config::SensorSetup& setup, const 
       const bag::ImuMessage im = bag::decodeImu(m, imu_options);
       if (t0 < 0.0) t0 = im.sample.t;
       if (options.duration > 0.0 && im.sample.t > t0 + options.duration) break;
-      estimator.addImu(im.sample);
+      dataset::measuredBy(options.estimator_cpu, [&] { estimator.addImu(im.sample); });
       t_last = im.sample.t;
     } else {
-      estimator.addLidarFrame(decodeLidar(m, cloud_options, report));
+      const LidarFrame frame = decodeLidar(m, cloud_options, report);
+      dataset::measuredBy(options.estimator_cpu, [&] { estimator.addLidarFrame(frame); });
     }
     if (!options.quiet && ++count % 5000 == 0) {
       std::fprintf(stderr, "  [%3.0f%%] %d keyframes\n",

@@ -10,12 +10,14 @@
 #include "core/config/sensor_setup.h"
 #include "core/estimator.h"
 #include "tools/bag/pointcloud2_decoder.h"
+#include "tools/dataset/cpu_stopwatch.h"
 
 namespace balins::cli {
 
 struct BagFeedOptions {
   double duration = 0.0;  // s of IMU data to use (0: all)
   bool quiet = false;     // no progress lines
+  dataset::CpuStopwatch* estimator_cpu = nullptr;  // if set: CPU time inside the estimator's calls
 };
 
 // The PointCloud2 decoding the setup asks for.

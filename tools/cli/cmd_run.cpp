@@ -249,6 +249,27 @@ std::string jsonNumber(double v) {
   return os.str();
 }
 
+// run.json's CPU-time figures (Table V of `balins ablate`; wall time varies
+// with the machine's load) and the alignment's effect on the ARE, each line
+// starting with ",\n" to follow the keys before it.
+std::string cpuTimeJson(double estimator_cpu_s, double duration, double lidar_rate, int keyframes,
+                        int num_threads) {
+  std::ostringstream os;
+  os << ",\n  \"estimator_cpu_s\": " << jsonNumber(estimator_cpu_s) << ",\n  \"estimator_threads\": " << num_threads
+     << ",\n  \"cpu_ms_per_keyframe\": " << jsonNumber(keyframes > 0 ? 1e3 * estimator_cpu_s / keyframes : std::nan(""))
+     << ",\n  \"cpu_equivalent_fps\": "
+     << jsonNumber(estimator_cpu_s > 0.0 ? duration / estimator_cpu_s * lidar_rate : std::nan(""));
+  return os.str();
+}
+
+std::string alignmentJson(const eval::EvaluationResult* rt) {
+  std::ostringstream os;
+  os << ",\n  \"are_unaligned_deg\": " << jsonNumber(rt ? rt->are_unaligned_deg.rmse : std::nan(""))
+     << ",\n  \"alignment_rotation_deg\": " << jsonNumber(rt ? rt->alignment_rotation_deg : std::nan(""))
+     << ",\n  \"end_drift_first_pose_m\": " << jsonNumber(rt ? rt->end_drift_first_pose_m : std::nan(""));
+  return os.str();
+}
+
 }  // namespace
 
 int runRun(int argc, char** argv) {
@@ -302,9 +323,12 @@ int runRun(int argc, char** argv) {
   dataset::FeedOptions feed;
   feed.duration = args.duration;
   if (!args.quiet) feed.progress = [](double fraction, const std::string& line) { progress(false, fraction, line); };
-  const double duration = is_bag ? feedBag(args.input, setup, {args.duration, args.quiet}, estimator, &warnings)
-                                 : dataset::feedDataset(ds, estimator, feed);
-  estimator.finish();
+  dataset::CpuStopwatch estimator_cpu;
+  feed.estimator_cpu = &estimator_cpu;
+  const double duration =
+      is_bag ? feedBag(args.input, setup, {args.duration, args.quiet, &estimator_cpu}, estimator, &warnings)
+             : dataset::feedDataset(ds, estimator, feed);
+  estimator_cpu.measure([&] { estimator.finish(); });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (!estimator.isInitialized()) {
     throw std::runtime_error("initialization never finished: " +
@@ -334,7 +358,7 @@ int runRun(int argc, char** argv) {
           << st.frames_dropped << " dropped of " << st.frames_received << "\nkeyframes        " << st.keyframes
           << "\nstate estimation " << per_keyframe_ms << " ms per keyframe (association, solves, culling, "
           << "marginalization)\nprocessing       " << st.time_total << " s in the estimator (" << wall
-          << " s wall incl. reading)\nequivalent FPS   " << equivalent_fps << " (duration / processing x "
+          << " s wall incl. reading; " << estimator_cpu.seconds << " s CPU)\nequivalent FPS   " << equivalent_fps << " (duration / processing x "
           << lidar_rate << " Hz)\nwindows          " << st.degenerate_windows << " degenerate, "
           << st.few_constraint_windows << " with too few LiDAR constraints, " << st.rejected_solves
           << " rejected solves, " << st.time_delay_resets << " t_d resets\n"
@@ -356,8 +380,10 @@ int runRun(int argc, char** argv) {
   }
   std::string metrics_json = "null", keyframe_json = "null";
   double ate = std::nan(""), are = std::nan(""), kf_ate = std::nan(""), kf_are = std::nan("");
+  std::string alignment_json = alignmentJson(nullptr);
   if (has_dataset && ds.hasGroundTruth()) {
     const eval::EvaluationResult rt = eval::evaluateTrajectory(ds.groundTruth(), recorder.realtime);
+    alignment_json = alignmentJson(&rt);
     metrics_json = eval::evaluationToJson(rt);
     eval::writeTextFile(dir + "metrics.json", metrics_json);
     ate = rt.ate_m.rmse;
@@ -388,6 +414,7 @@ int runRun(int argc, char** argv) {
       << ",\n  \"solved_windows\": " << st.solved_windows << ",\n  \"converged_windows\": " << st.converged_windows
       << ",\n  \"windows_converged_fraction\": " << jsonNumber(convergedFraction(st))
       << ",\n  \"lm_iterations_per_window\": " << jsonNumber(iterationsPerWindow(estimator.keyframeTimings()))
+      << cpuTimeJson(estimator_cpu.seconds, duration, lidar_rate, st.keyframes, options.optimization.num_threads) << alignment_json
       << "\n}\n";
   eval::writeTextFile(dir + "run.json", run.str());
   if (!args.quiet) std::fprintf(stderr, "%s", summary.str().c_str());

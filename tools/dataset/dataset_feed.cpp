@@ -33,9 +33,9 @@ double feed(const Dataset& ds, const ReadFrame& read_frame, Estimator& estimator
     double t_end = frame.timestamp;
     for (const LidarPoint& p : frame.points) t_end = std::max(t_end, frame.timestamp + p.time_offset);
     while (next_imu < imu.size() && imu[next_imu].t <= t_end && imu[next_imu].t <= t_stop) {
-      estimator.addImu(imu[next_imu++]);
+      measuredBy(options.estimator_cpu, [&] { estimator.addImu(imu[next_imu++]); });
     }
-    estimator.addLidarFrame(frame);
+    measuredBy(options.estimator_cpu, [&] { estimator.addLidarFrame(frame); });
     const int decile = static_cast<int>(10.0 * (ts - t0) / std::max(t_stop - t0, 1e-9));
     if (options.progress && decile != last_decile) {
       last_decile = decile;
@@ -44,7 +44,9 @@ double feed(const Dataset& ds, const ReadFrame& read_frame, Estimator& estimator
                                                       std::to_string(estimator.statistics().keyframes) + " keyframes");
     }
   }
-  while (next_imu < imu.size() && imu[next_imu].t <= t_stop) estimator.addImu(imu[next_imu++]);
+  while (next_imu < imu.size() && imu[next_imu].t <= t_stop) {
+    measuredBy(options.estimator_cpu, [&] { estimator.addImu(imu[next_imu++]); });
+  }
   return std::min(t_stop, imu.back().t) - t0;
 }
 

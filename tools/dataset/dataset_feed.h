@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/estimator.h"
+#include "tools/dataset/cpu_stopwatch.h"
 #include "tools/dataset/dataset.h"
 
 namespace balins::dataset {
@@ -26,6 +27,8 @@ struct FeedOptions {
   double duration = 0.0;  // s of data from the first IMU sample; <= 0: all of it
   // Called at every tenth of the data with the fraction done and a line to print.
   std::function<void(double fraction, const std::string& line)> progress;
+  // If set: receives the CPU time spent inside the estimator's calls.
+  CpuStopwatch* estimator_cpu = nullptr;
 };
 
 // For each frame (in order, up to the duration): the IMU samples up to the
