@@ -93,8 +93,8 @@ TEST_CASE("ablate smoke: 2 sequences x 2 variants, tables match the run folders,
       // Independent reading of what `balins run` wrote (eval's reader, not ablate's).
       const balins::eval::EvaluationMetrics m = balins::eval::readEvaluationMetrics(dir + "/metrics.json");
       const balins::eval::JsonValue run = balins::eval::JsonValue::parseFile(dir + "/run.json");
-      const double ms = run.at("state_estimation_ms_per_keyframe", "run").asNumber("ms");
-      const double fps = run.at("equivalent_fps", "run").asNumber("fps");
+      const double ms = run.at("cpu_ms_per_keyframe", "run").asNumber("ms");
+      const double fps = run.at("cpu_equivalent_fps", "run").asNumber("fps");
       CHECK(fileExists(dir + "/config.yaml"));
       double are = 0, ate = 0;
       REQUIRE(std::sscanf(row4[1 + k].c_str(), "%lf / %lf", &are, &ate) == 2);

@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tools/ablate/ablate_plan.h"
 #include "tools/ablate/ablate_runner.h"
 #include "tools/ablate/ablate_tables.h"
 #include "tools/ablate/file_utils.h"
 #include "tools/ablate/run_outcome.h"
+#include "tools/eval/json_value.h"
 
 using namespace balins::ablate;
 
@@ -20,18 +22,23 @@ namespace {
 const std::string kTmp = std::string(BALINS_TEST_TMP_DIR) + "/ablate_tables";
 
 // The keys readEvaluationMetrics needs (format balins-eval/1) and run.json's.
+// ms and fps are the CPU figures (Table V); the wall figures are written as
+// twice and half of them, so a table that took those would show it. The
+// unaligned ARE is are / 10, the fit's rotation are / 2.
 void writeRun(const std::string& dir, double ate, double are, double ms, double fps, double iterations = -1.0,
               double converged = -1.0) {
   makeDirectories(dir);
   std::ostringstream m;
   m << "{\"format\": \"balins-eval/1\", \"matched_poses\": 100, \"alignment\": \"se3\", "
     << "\"ate_m\": {\"rmse\": " << ate << "}, \"are_deg\": {\"rmse\": " << are << "}, "
+    << "\"are_unaligned_deg\": {\"rmse\": " << are / 10 << "}, \"alignment_rotation_deg\": " << are / 2 << ", "
     << "\"rpe_translation_pct\": {\"count\": 0}, \"gt_path_length_m\": 10, \"matched_duration_s\": 20, "
     << "\"end_to_end_m\": 0.1}\n";
   writeText(dir + "/metrics.json", m.str());
   std::ostringstream r;
   r << "{\"format\": \"balins-run/1\", \"duration_s\": 20, \"processing_s\": 2, "
-    << "\"state_estimation_ms_per_keyframe\": " << ms << ", \"equivalent_fps\": " << fps;
+    << "\"state_estimation_ms_per_keyframe\": " << 2 * ms << ", \"equivalent_fps\": " << fps / 2
+    << ", \"cpu_ms_per_keyframe\": " << ms << ", \"cpu_equivalent_fps\": " << fps;
   if (iterations >= 0.0) r << ", \"lm_iterations_per_window\": " << iterations;
   if (converged >= 0.0) r << ", \"windows_converged_fraction\": " << converged;
   r << "}\n";
@@ -77,7 +84,7 @@ TEST_CASE("ablate tables: Table IV/VI layout, numbers, failed and invalid averag
   const std::string failure = readTextFile(runDir(plan, "seq_b", "sigma_0.01") + "/failure.txt");
   CHECK(failure.find("no metrics.json") != std::string::npos);
   CHECK(failure.find("too few LiDAR constraints") != std::string::npos);
-  REQUIRE_FALSE(grid.runs[1][0].ok);
+  REQUIRE_FALSE(grid.runs[1][0][0].ok);
 
   const std::string iv = formatTableIV(grid);
   CHECK(lineStartingWith(iv, "| ARE") == "| ARE / ATE (deg / m) | FF-LINS | Proposed (BA-LINS) |");
@@ -100,11 +107,12 @@ TEST_CASE("ablate tables: Table IV/VI layout, numbers, failed and invalid averag
   const std::string cost = formatTableVICost(grid);
   CHECK(lineStartingWith(cost, "| LM iterations") == "| LM iterations per window | invalid | 9.0 |");
   CHECK(lineStartingWith(cost, "| Windows converged") == "| Windows converged before the caps (%) | invalid | 65 |");
-  CHECK(lineStartingWith(cost, "| State estimation") == "| State estimation per keyframe (ms) | invalid | 20.0 |");
+  CHECK(lineStartingWith(cost, "| Estimator CPU") == "| Estimator CPU time per keyframe (ms) | invalid | 20.0 |");
   const ResultGrid without_keys = collectResults(handMadePlan(kTmp + "/grid_no_keys"));
   ResultGrid one = without_keys;
   one.variants = {"sigma_0.01"};
   one.sequences = {"seq_a"};
+  one.trials = without_keys.trials;
   one.runs = {{without_keys.runs[0][0]}};
   CHECK(lineStartingWith(formatTableVICost(one), "| LM iterations") == "| LM iterations per window | - |");
 }
@@ -188,14 +196,16 @@ TEST_CASE("ablate plan file: round trip and errors naming the line", "[ablate]")
   AblationPlan plan;
   plan.out_dir = out;
   plan.base_config = "/b/sim_run.yaml";
-  plan.seed = 7;
+  plan.seeds = {7, 3};
+  plan.repeats = 2;
   plan.duration = 12.5;
   plan.sequences = {{"s1", "/c/s 1.yaml"}};
   plan.variants = {{"proposed", "/v/proposed.yaml"}, {"ff_lins", "/v/ff_lins.yaml"}};
   writeText(out + "/plan.txt", planToText(plan));
   const AblationPlan back = readPlan(out);
   CHECK(back.base_config == plan.base_config);
-  CHECK(back.seed == 7);
+  CHECK(back.seeds == std::vector<unsigned long long>{7, 3});
+  CHECK(back.repeats == 2);
   CHECK(back.duration == 12.5);
   REQUIRE(back.sequences.size() == 1);
   CHECK(back.sequences[0].config_path == "/c/s 1.yaml");
@@ -222,4 +232,92 @@ TEST_CASE("ablate --collect: tables.md from the run folders of a plan", "[ablate
   CHECK(lineStartingWith(tables, "| *seq_b* | failed |") == "| *seq_b* | failed | 0.600 / 0.750 |");
   o.emit_jobs = plan.out_dir + "/jobs.txt";
   CHECK_THROWS_WITH(runAblation(o), Catch::Contains("exclude"));
+}
+
+namespace {
+
+// One sequence, two variants, seeds {1, 2} x 2 repeats, every run made with
+// --jobs 2. proposed: CPU ms 10, 12 (seed 1) and 14, 16 (seed 2); ARE / ATE
+// 0.4 / 1.0 (seed 1) and 0.6 / 1.2 (seed 2) in the first repeats; the second
+// repeats hold ARE 9.9, which must not enter the accuracy (taken over seeds).
+AblationPlan trialPlan(const std::string& out) {
+  removeTree(out);
+  AblationPlan plan;
+  plan.out_dir = out;
+  plan.base_config = "/x/base.yaml";
+  plan.seeds = {1, 2};
+  plan.repeats = 2;
+  plan.sequences = {{"seq_a", "/nonexistent/seq_a.yaml"}};
+  plan.variants = {{"proposed", "/x/proposed.yaml"}, {"ff_lins", "/x/ff_lins.yaml"}};
+  for (const Trial& t : trialsOf(plan)) {
+    const double k = 2.0 * (t.seed - 1) + (t.repeat - 1);  // 0, 1, 2, 3
+    const bool first = t.repeat == 1;
+    const std::string p = runDir(plan, "seq_a", "proposed", t), f = runDir(plan, "seq_a", "ff_lins", t);
+    writeRun(p, first ? 1.0 + 0.2 * (t.seed - 1) : 9.9, first ? 0.4 + 0.2 * (t.seed - 1) : 9.9, 10.0 + 2.0 * k,
+             100.0 + 10.0 * k);
+    writeRun(f, 2.0, 0.5, 30.0, 50.0);
+    writeText(p + "/jobs.txt", "2\n");
+    writeText(f + "/jobs.txt", "2\n");
+  }
+  writeText(out + "/plan.txt", planToText(plan));
+  return plan;
+}
+
+}  // namespace
+
+TEST_CASE("ablate tables over seeds and repeats: folder levels, mean ± sample std", "[ablate]") {
+  const AblationPlan plan = trialPlan(kTmp + "/trials");
+  CHECK(runDir(plan, "seq_a", "proposed", Trial{2, 2}) == kTmp + "/trials/runs/seq_a/proposed/seed_2/repeat_2");
+  CHECK(sequenceDir(plan, "seq_a", 2) == kTmp + "/trials/sequences/seq_a/seed_2");
+  CHECK_THROWS_AS(runDir(plan, "seq_a", "proposed"), std::logic_error);
+  const ResultGrid grid = collectResults(plan);
+  REQUIRE(grid.trials.size() == 4);
+  // Accuracy over the seeds' first repeats: ARE (0.4, 0.6) -> 0.5 ± 0.1414,
+  // ATE (1.0, 1.2) -> 1.1 ± 0.1414; ff_lins is the same in every run (± 0).
+  const std::string iv = formatTableIV(grid);
+  CHECK(lineStartingWith(iv, "| *seq_a*") == "| *seq_a* | 0.500 ± 0.000 / 2.000 ± 0.000 | 0.500 ± 0.141 / 1.100 ± 0.141 |");
+  // Unaligned ARE = ARE / 10 -> 0.05 ± 0.0141; fit rotation = ARE / 2 -> 0.25 ± 0.0707.
+  CHECK(lineStartingWith(formatUnalignedAre(grid, true), "| *seq_a*") ==
+        "| *seq_a* | 0.050 ± 0.000 / 0.250 ± 0.000 | 0.050 ± 0.014 / 0.250 ± 0.071 |");
+  // CPU time over all four runs: (10, 12, 14, 16) -> 13 ± sqrt(20 / 3) = 2.58;
+  // FPS (100, 110, 120, 130) -> 115 ± 12.9.
+  const std::string v = formatTableV(grid);
+  CHECK(lineStartingWith(v, "| *seq_a*") == "| *seq_a* | 30.0 ± 0.0 | 13.0 ± 2.6 | 50 ± 0 | 115 ± 13 |");
+  CHECK(lineStartingWith(v, "| Average") == "| Average | 30.0 ± 0.0 | 13.0 ± 2.6 | 50 ± 0 | 115 ± 13 |");
+  CHECK(formatTables(grid).find("over the 4 runs of each cell") != std::string::npos);
+}
+
+TEST_CASE("ablate tables.csv and tables.json: the tables' figures and header", "[ablate]") {
+  const AblationPlan plan = trialPlan(kTmp + "/files");
+  AblateOptions o;
+  o.out = plan.out_dir;
+  o.collect = true;
+  o.quiet = true;
+  o.version = "balins 9.9 (git abc)";
+  runAblation(o);
+  const std::string md = readTextFile(plan.out_dir + "/tables.md");
+  CHECK(md.find("Build: balins 9.9 (git abc); CPU: ") != std::string::npos);
+  CHECK(md.find("runs made with --jobs 2.") != std::string::npos);
+  CHECK(md.find("simulator seeds 1,2; 2 run(s) per seed") != std::string::npos);
+
+  std::istringstream csv(readTextFile(plan.out_dir + "/tables.csv"));
+  std::string head, row;
+  std::getline(csv, head);
+  CHECK(head.rfind("sequence,variant,runs,failed,are_deg_mean,are_deg_std,are_deg_count,ate_m_mean,", 0) == 0);
+  CHECK(head.find(",cpu_ms_per_keyframe_mean,cpu_ms_per_keyframe_std,cpu_ms_per_keyframe_count,") != std::string::npos);
+  std::getline(csv, row);  // seq_a / proposed
+  CHECK(row.rfind("seq_a,proposed,4,0,0.5", 0) == 0);
+
+  const balins::eval::JsonValue doc = balins::eval::JsonValue::parseFile(plan.out_dir + "/tables.json");
+  const std::string w = "tables.json";
+  CHECK(doc.at("format", w).asString(w) == "balins-ablate-tables/1");
+  CHECK(doc.at("balins", w).asString(w) == "balins 9.9 (git abc)");
+  CHECK(doc.at("repeats", w).asNumber(w) == 2);
+  const auto& cells = doc.at("cells", w).asArray(w);
+  REQUIRE(cells.size() == 4);  // 2 cells + 2 averages
+  const balins::eval::JsonValue& cpu = cells[0].at("cpu_ms_per_keyframe", w);
+  CHECK(cpu.at("mean", w).asNumber(w) == Approx(13.0).epsilon(1e-12));
+  CHECK(cpu.at("std", w).asNumber(w) == Approx(std::sqrt(20.0 / 3.0)).epsilon(1e-12));
+  CHECK(cpu.at("count", w).asNumber(w) == 4);
+  CHECK(cells[3].at("sequence", w).asString(w) == "Average");
 }

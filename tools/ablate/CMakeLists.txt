@@ -7,6 +7,8 @@ add_library(balins_ablate
   file_utils.cpp
   process_pool.cpp
   run_outcome.cpp
+  table_figures.cpp
+  table_files.cpp
 )
 target_include_directories(balins_ablate PUBLIC ${PROJECT_SOURCE_DIR})
 # Names in --suite / --variants are also looked up in the source tree's configs/.

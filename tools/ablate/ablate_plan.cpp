@@ -182,8 +182,9 @@ std::string variantOptionsYaml(const std::string& base_path, const std::string& 
 
 std::string planToText(const AblationPlan& plan) {
   std::ostringstream os;
-  os << "# balins ablate plan (read by --collect)\nbase " << plan.base_config << "\nseed " << plan.seed
-     << "\nduration " << std::setprecision(17) << plan.duration << "\n";
+  os << "# balins ablate plan (read by --collect)\nbase " << plan.base_config << "\n";
+  for (unsigned long long seed : plan.seeds) os << "seed " << seed << "\n";
+  os << "repeats " << plan.repeats << "\nduration " << std::setprecision(17) << plan.duration << "\n";
   for (const SequenceSpec& s : plan.sequences) os << "sequence " << s.name << " " << s.config_path << "\n";
   for (const VariantSpec& v : plan.variants) os << "variant " << v.name << " " << v.overlay_path << "\n";
   return os.str();
@@ -197,6 +198,7 @@ AblationPlan readPlan(const std::string& out_dir) {
   std::istringstream in(readTextFile(path));
   AblationPlan plan;
   plan.out_dir = absolutePath(out_dir);
+  plan.seeds.clear();
   std::string line;
   int line_no = 0;
   while (std::getline(in, line)) {
@@ -211,7 +213,10 @@ AblationPlan readPlan(const std::string& out_dir) {
     if (key == "base") {
       plan.base_config = a;
     } else if (key == "seed") {
-      plan.seed = std::strtoull(a.c_str(), nullptr, 10);
+      plan.seeds.push_back(std::strtoull(a.c_str(), nullptr, 10));
+    } else if (key == "repeats") {
+      plan.repeats = std::atoi(a.c_str());
+      if (plan.repeats < 1) throw std::runtime_error(where + "bad repeats '" + a + "'");
     } else if (key == "duration") {
       char* end = nullptr;
       plan.duration = std::strtod(a.c_str(), &end);
@@ -227,15 +232,36 @@ AblationPlan readPlan(const std::string& out_dir) {
   if (plan.sequences.empty() || plan.variants.empty()) {
     throw std::runtime_error(path + ": no sequence or no variant listed");
   }
+  if (plan.seeds.empty()) plan.seeds = {1};
   return plan;
 }
 
-std::string sequenceDir(const AblationPlan& plan, const std::string& sequence) {
-  return plan.out_dir + "/sequences/" + sequence;
+std::vector<Trial> trialsOf(const AblationPlan& plan) {
+  std::vector<Trial> trials;
+  for (unsigned long long seed : plan.seeds) {
+    for (int k = 1; k <= plan.repeats; ++k) trials.push_back({seed, k});
+  }
+  return trials;
+}
+
+std::string sequenceDir(const AblationPlan& plan, const std::string& sequence, unsigned long long seed) {
+  const std::string dir = plan.out_dir + "/sequences/" + sequence;
+  return plan.seeds.size() > 1 ? dir + "/seed_" + std::to_string(seed) : dir;
+}
+
+std::string runDir(const AblationPlan& plan, const std::string& sequence, const std::string& variant,
+                   const Trial& trial) {
+  std::string dir = plan.out_dir + "/runs/" + sequence + "/" + variant;
+  if (plan.seeds.size() > 1) dir += "/seed_" + std::to_string(trial.seed);
+  if (plan.repeats > 1) dir += "/repeat_" + std::to_string(trial.repeat);
+  return dir;
 }
 
 std::string runDir(const AblationPlan& plan, const std::string& sequence, const std::string& variant) {
-  return plan.out_dir + "/runs/" + sequence + "/" + variant;
+  if (plan.seeds.size() != 1 || plan.repeats != 1) {
+    throw std::logic_error("runDir without a trial on a plan with several seeds or repeats");
+  }
+  return runDir(plan, sequence, variant, Trial{plan.seeds.front(), 1});
 }
 
 std::string variantOptionsPath(const AblationPlan& plan, const std::string& variant) {

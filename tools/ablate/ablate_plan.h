@@ -6,8 +6,15 @@
 //   OUT/sequences/<sequence>/         simulated dataset (balins simulate), cached
 //   OUT/variants/<variant>.yaml       the options each variant passes to `balins run`
 //   OUT/runs/<sequence>/<variant>/    one `balins run` result folder per pair, plus
-//                                     command.txt, stdout.txt, stderr.txt, failure.txt
-//   OUT/tables.md                     Tables IV, V and VI
+//                                     command.txt, jobs.txt, stdout.txt, stderr.txt,
+//                                     failure.txt
+//   OUT/tables.md                     Tables IV, V and VI; tables.csv and tables.json
+//                                     hold the same figures (tools/ablate/table_files.h)
+// With several seeds each sequence is simulated once per seed and every
+// folder above gets a seed_<N>/ level (sequences/<sequence>/seed_<N>/,
+// runs/<sequence>/<variant>/seed_<N>/); with repeats > 1 each run folder gets
+// repeat_<K>/ levels under it. A level appears only when it has more than
+// one value, so a one-seed, one-repeat plan keeps the layout above.
 #pragma once
 
 #include <string>
@@ -28,7 +35,13 @@ struct VariantSpec {
 struct AblationPlan {
   std::string out_dir;                 // absolute
   std::string base_config;             // absolute path of the base estimator config
-  unsigned long long seed = 1;         // simulator seed, the same for every sequence
+  // Simulator seeds: each sequence is simulated with each (accuracy: mean and
+  // spread over the seeds).
+  std::vector<unsigned long long> seeds = {1};
+  // Runs of every (seed, sequence, variant): the same inputs again, for the
+  // spread of the CPU time (the estimator is deterministic, the accuracy is not
+  // repeated).
+  int repeats = 1;
   double duration = 0.0;               // s; 0: each sequence config's own duration
   std::vector<SequenceSpec> sequences;
   std::vector<VariantSpec> variants;   // in table order (sortVariants)
@@ -70,13 +83,25 @@ bool isFfLinsVariant(const std::string& name);
 // therefore does not override sensors.yaml.
 std::string variantOptionsYaml(const std::string& base_path, const std::string& overlay_path);
 
-// plan.txt: one "key value" per line (base, seed, duration, sequence NAME PATH,
-// variant NAME PATH). readPlan throws naming the file and line on bad content.
+// plan.txt: one "key value" per line (base, seed (one line per seed),
+// repeats, duration, sequence NAME PATH, variant NAME PATH). readPlan throws naming the file and line on bad content.
 std::string planToText(const AblationPlan& plan);
 AblationPlan readPlan(const std::string& out_dir);
 
-// Folder helpers.
-std::string sequenceDir(const AblationPlan& plan, const std::string& sequence);
+// One run of a pair: its seed and its repeat (1..repeats).
+struct Trial {
+  unsigned long long seed = 1;
+  int repeat = 1;
+};
+// Every (seed, repeat) of the plan, seed-major.
+std::vector<Trial> trialsOf(const AblationPlan& plan);
+
+// Folder helpers (layout above).
+std::string sequenceDir(const AblationPlan& plan, const std::string& sequence, unsigned long long seed);
+std::string runDir(const AblationPlan& plan, const std::string& sequence, const std::string& variant,
+                   const Trial& trial);
+// The run folder of a plan with one seed and one repeat; throws
+// std::logic_error for other plans.
 std::string runDir(const AblationPlan& plan, const std::string& sequence, const std::string& variant);
 std::string variantOptionsPath(const AblationPlan& plan, const std::string& variant);
 

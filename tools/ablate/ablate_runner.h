@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "tools/ablate/ablate_plan.h"
 #include "tools/ablate/run_outcome.h"
@@ -15,7 +16,8 @@ struct AblateOptions {
   std::string variants;          // DIR_OR_LIST of overlays (resolveVariants)
   std::string base = "sim_run";  // base estimator config: configs/sim_run.yaml
   std::string out;               // output folder (required)
-  unsigned long long seed = 1;   // simulator seed of every sequence
+  std::vector<unsigned long long> seeds = {1};  // simulator seeds (--seeds 1,2,3): each sequence with each
+  int repeats = 1;               // runs of each (seed, sequence, variant), for the CPU time's spread
   double duration = 0.0;         // s, passed to `balins simulate --duration`; 0: config's
   int jobs = 1;                  // processes at a time
   std::string emit_jobs;         // if set: prepare, write one command per pending run here, run nothing
@@ -23,6 +25,7 @@ struct AblateOptions {
   bool quiet = false;            // no progress lines
   std::string executable;        // the balins binary; empty: /proc/self/exe
   std::string command_line;      // recorded at the top of tables.md
+  std::string version;           // `balins --version` of the build, for the tables' header
   SearchPath search = defaultSearchPath();
 };
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tools/ablate/ablate_plan.h"
+#include "tools/ablate/table_figures.h"
 
 namespace balins::ablate {
 namespace {
@@ -17,7 +18,21 @@ std::string fixed(double v, int decimals) {
   return buf;
 }
 
-std::string areAte(double are, double ate) { return fixed(are, 3) + " / " + fixed(ate, 3); }
+// "0.410", or "0.410 ± 0.012" when the figure has a spread; "-" when a run
+// does not give it.
+std::string shown(const Figure& f, int decimals, double scale = 1.0) {
+  if (std::isnan(f.mean)) return "-";
+  std::string text = fixed(scale * f.mean, decimals);
+  if (f.count > 1 && !std::isnan(f.std)) text += " ± " + fixed(scale * f.std, decimals);
+  return text;
+}
+
+// A failed run makes its cell "failed" and its column's average "invalid"
+// (as the paper writes for sigma_eps = 0.01 m).
+std::string cellText(const CellFigures& c, const std::function<std::string(const CellFigures&)>& text) {
+  if (c.failed > 0) return c.average ? "invalid" : "failed";
+  return text(c);
+}
 
 // Columns of Tables IV and V: FF-LINS variants, then the proposed method.
 std::vector<std::size_t> comparisonColumns(const ResultGrid& g) {
@@ -39,18 +54,6 @@ std::vector<std::size_t> ablationColumns(const ResultGrid& g) {
   return cols;
 }
 
-// Mean of f over the sequences of column v; nullopt-like flag when any failed.
-bool columnMean(const ResultGrid& g, std::size_t v, const std::function<double(const RunOutcome&)>& f,
-                double* mean) {
-  double sum = 0.0;
-  for (std::size_t s = 0; s < g.sequences.size(); ++s) {
-    if (!g.runs[s][v].ok) return false;
-    sum += f(g.runs[s][v]);
-  }
-  *mean = g.sequences.empty() ? 0.0 : sum / static_cast<double>(g.sequences.size());
-  return true;
-}
-
 std::string header(const std::string& corner, const ResultGrid& g, const std::vector<std::size_t>& cols) {
   std::string h = "| " + corner + " |", rule = "|---|";
   for (std::size_t v : cols) {
@@ -60,57 +63,62 @@ std::string header(const std::string& corner, const ResultGrid& g, const std::ve
   return h + "\n" + rule + "\n";
 }
 
-std::string accuracyTable(const ResultGrid& g, const std::vector<std::size_t>& cols) {
+// One row per sequence and the average row, each cell text(figures).
+std::string gridTable(const std::string& corner, const ResultGrid& g, const std::vector<std::size_t>& cols,
+                      const std::function<std::string(const CellFigures&)>& text) {
   if (cols.empty()) return "(no variant of this table in the ablation)\n";
-  std::string t = header("ARE / ATE (deg / m)", g, cols);
-  for (std::size_t s = 0; s < g.sequences.size(); ++s) {
-    t += "| *" + g.sequences[s] + "* |";
-    for (std::size_t v : cols) {
-      const RunOutcome& r = g.runs[s][v];
-      t += " " + (r.ok ? areAte(r.are_deg, r.ate_m) : std::string("failed")) + " |";
-    }
+  const std::vector<CellFigures> cells = tableFigures(g);
+  std::string t = header(corner, g, cols);
+  for (std::size_t s = 0; s <= g.sequences.size(); ++s) {
+    t += s < g.sequences.size() ? "| *" + g.sequences[s] + "* |" : "| Average |";
+    for (std::size_t v : cols) t += " " + cellText(cellAt(cells, g, s, v), text) + " |";
     t += "\n";
   }
-  t += "| Average |";
-  for (std::size_t v : cols) {
-    double are = 0.0, ate = 0.0;
-    const bool ok = columnMean(g, v, [](const RunOutcome& r) { return r.are_deg; }, &are) &&
-                    columnMean(g, v, [](const RunOutcome& r) { return r.ate_m; }, &ate);
-    t += " " + (ok ? areAte(are, ate) : std::string("invalid")) + " |";
-  }
-  return t + "\n";
+  return t;
+}
+
+std::string areAte(const CellFigures& c) { return shown(c.are_deg, 3) + " / " + shown(c.ate_m, 3); }
+
+std::string unalignedAre(const CellFigures& c) {
+  return shown(c.are_unaligned_deg, 3) + " / " + shown(c.alignment_rotation_deg, 3);
 }
 
 }  // namespace
 
-std::string formatTableIV(const ResultGrid& grid) { return accuracyTable(grid, comparisonColumns(grid)); }
+std::string formatTableIV(const ResultGrid& grid) {
+  return gridTable("ARE / ATE (deg / m)", grid, comparisonColumns(grid), areAte);
+}
 
-std::string formatTableVI(const ResultGrid& grid) { return accuracyTable(grid, ablationColumns(grid)); }
+std::string formatTableVI(const ResultGrid& grid) {
+  return gridTable("ARE / ATE (deg / m)", grid, ablationColumns(grid), areAte);
+}
+
+std::string formatUnalignedAre(const ResultGrid& grid, bool comparison) {
+  return gridTable("unaligned ARE / fit rotation (deg)", grid,
+                   comparison ? comparisonColumns(grid) : ablationColumns(grid), unalignedAre);
+}
 
 std::string formatTableVICost(const ResultGrid& g) {
   const std::vector<std::size_t> cols = ablationColumns(g);
   if (cols.empty()) return "(no variant of this table in the ablation)\n";
+  const std::vector<CellFigures> cells = tableFigures(g);
   std::string t = header("Average over the sequences", g, cols);
-  const auto row = [&](const std::string& name, const std::function<double(const RunOutcome&)>& f, double scale,
-                       int decimals) {
+  const auto row = [&](const std::string& name, const std::function<std::string(const CellFigures&)>& text) {
     t += "| " + name + " |";
-    for (std::size_t v : cols) {
-      double mean = 0.0;
-      const bool ok = columnMean(g, v, f, &mean);
-      t += " " + (!ok ? std::string("invalid") : std::isnan(mean) ? std::string("-") : fixed(scale * mean, decimals)) +
-           " |";
-    }
+    for (std::size_t v : cols) t += " " + cellText(cellAt(cells, g, g.sequences.size(), v), text) + " |";
     t += "\n";
   };
-  row("LM iterations per window", [](const RunOutcome& r) { return r.iterations_per_window; }, 1.0, 1);
-  row("Windows converged before the caps (%)", [](const RunOutcome& r) { return r.converged_fraction; }, 100.0, 0);
-  row("State estimation per keyframe (ms)", [](const RunOutcome& r) { return r.ms_per_keyframe; }, 1.0, 1);
+  row("LM iterations per window", [](const CellFigures& c) { return shown(c.iterations_per_window, 1); });
+  row("Windows converged before the caps (%)",
+      [](const CellFigures& c) { return shown(c.converged_fraction, 0, 100.0); });
+  row("Estimator CPU time per keyframe (ms)", [](const CellFigures& c) { return shown(c.cpu_ms_per_keyframe, 1); });
   return t;
 }
 
 std::string formatTableV(const ResultGrid& g) {
   const std::vector<std::size_t> cols = comparisonColumns(g);
   if (cols.empty()) return "(no variant of this table in the ablation)\n";
+  const std::vector<CellFigures> cells = tableFigures(g);
   std::string t = "| \\ | Running time (ms) |", rule = "|---|---|";
   for (std::size_t i = 1; i < cols.size(); ++i) {
     t += " |";
@@ -127,42 +135,47 @@ std::string formatTableV(const ResultGrid& g) {
     for (std::size_t v : cols) t += " | " + variantLabel(g.variants[v]);
   }
   t += " |\n";
-  const auto cell = [](const RunOutcome& r, bool fps) {
-    return r.ok ? (fps ? fixed(r.equivalent_fps, 0) : fixed(r.ms_per_keyframe, 1)) : std::string("failed");
-  };
-  for (std::size_t s = 0; s < g.sequences.size(); ++s) {
-    t += "| *" + g.sequences[s] + "* |";
-    for (std::size_t v : cols) t += " " + cell(g.runs[s][v], false) + " |";
-    for (std::size_t v : cols) t += " " + cell(g.runs[s][v], true) + " |";
+  for (std::size_t s = 0; s <= g.sequences.size(); ++s) {
+    t += s < g.sequences.size() ? "| *" + g.sequences[s] + "* |" : "| Average |";
+    for (std::size_t v : cols) {
+      t += " " + cellText(cellAt(cells, g, s, v), [](const CellFigures& c) { return shown(c.cpu_ms_per_keyframe, 1); }) +
+           " |";
+    }
+    for (std::size_t v : cols) {
+      t += " " + cellText(cellAt(cells, g, s, v), [](const CellFigures& c) { return shown(c.cpu_equivalent_fps, 0); }) +
+           " |";
+    }
     t += "\n";
   }
-  t += "| Average |";
-  for (int fps = 0; fps < 2; ++fps) {
-    for (std::size_t v : cols) {
-      double mean = 0.0;
-      const bool ok = columnMean(
-          g, v, [fps](const RunOutcome& r) { return fps ? r.equivalent_fps : r.ms_per_keyframe; }, &mean);
-      t += " " + (ok ? fixed(mean, fps ? 0 : 1) : std::string("invalid")) + " |";
-    }
-  }
-  return t + "\n";
+  return t;
 }
 
 std::string formatTables(const ResultGrid& grid) {
+  const std::size_t trials = grid.trials.size();
   std::ostringstream os;
   os << "## Table IV: AREs and ATEs (real-time trajectory, SE(3)-aligned RMSE)\n\n"
      << formatTableIV(grid)
-     << "\n## Table V: average running time of the state estimation per keyframe and equivalent FPS\n\n"
+     << "\nThe ARE before the SE(3) fit and the fit's rotation: on a short path the fit can rotate the estimate by "
+        "more than its own attitude error, and the aligned ARE then mostly measures the fit.\n\n"
+     << formatUnalignedAre(grid, true)
+     << "\n## Table V: average running time of the estimator per keyframe and equivalent FPS\n\n"
      << formatTableV(grid)
-     << "\nEquivalent FPS = sequence duration / total processing time x LiDAR frame rate.\n"
+     << "\nCPU time of the process inside the estimator's calls (balins run's cpu_ms_per_keyframe: the feeding thread"
+        " and the solver's workers; reading the data is not counted), over the keyframes; equivalent FPS = sequence"
+        " duration / that CPU time x LiDAR frame rate. "
+     << (trials > 1 ? "Mean ± sample standard deviation over the " + std::to_string(trials) +
+                          " runs of each cell (seeds x repeats).\n"
+                    : std::string("One run per cell: no spread (--repeats N gives one).\n"))
      << "\n## Table VI: AREs and ATEs with different configurations\n\n"
-     << formatTableVI(grid) << "\nTheir solve cost:\n\n"
+     << formatTableVI(grid) << "\nBefore the SE(3) fit:\n\n"
+     << formatUnalignedAre(grid, false) << "\nTheir solve cost:\n\n"
      << formatTableVICost(grid);
   std::string failures;
   for (std::size_t s = 0; s < grid.sequences.size(); ++s) {
     for (std::size_t v = 0; v < grid.variants.size(); ++v) {
-      const RunOutcome& r = grid.runs[s][v];
-      if (!r.ok) failures += "- " + grid.sequences[s] + " / " + grid.variants[v] + ": " + r.reason + "\n";
+      for (const RunOutcome& r : grid.runs[s][v]) {
+        if (!r.ok) failures += "- " + grid.sequences[s] + " / " + grid.variants[v] + ": " + r.reason + "\n";
+      }
     }
   }
   if (!failures.empty()) os << "\n### Failed runs\n\n" << failures;

@@ -1,5 +1,6 @@
 #include "tools/ablate/run_outcome.h"
 
+#include <cstdlib>
 #include <exception>
 #include <sstream>
 
@@ -31,6 +32,8 @@ RunOutcome readRunOutcome(const std::string& run_dir) {
     const eval::EvaluationMetrics m = eval::readEvaluationMetrics(run_dir + "/metrics.json");
     r.ate_m = m.ate_rmse_m;
     r.are_deg = m.are_rmse_deg;
+    r.are_unaligned_deg = m.are_unaligned_rmse_deg;
+    r.alignment_rotation_deg = m.alignment_rotation_deg;
     const eval::JsonValue run = eval::JsonValue::parseFile(run_dir + "/run.json");
     const std::string what = run_dir + "/run.json";
     r.ms_per_keyframe = run.at("state_estimation_ms_per_keyframe", what).asNumber(what + " state_estimation_ms_per_keyframe");
@@ -42,6 +45,9 @@ RunOutcome readRunOutcome(const std::string& run_dir) {
     };
     r.iterations_per_window = optional("lm_iterations_per_window");
     r.converged_fraction = optional("windows_converged_fraction");
+    r.cpu_ms_per_keyframe = optional("cpu_ms_per_keyframe");
+    r.cpu_equivalent_fps = optional("cpu_equivalent_fps");
+    if (fileExists(run_dir + "/jobs.txt")) r.jobs = std::atoi(readTextFile(run_dir + "/jobs.txt").c_str());
     r.ok = true;
   } catch (const std::exception& e) {
     r = RunOutcome{};

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "tools/ablate/ablate_plan.h"
+
 namespace balins::ablate {
 
 struct RunOutcome {
@@ -12,8 +14,17 @@ struct RunOutcome {
   std::string reason;        // why not ok ("exit status 1: ...", "no metrics.json")
   double ate_m = std::nan("");           // metrics.json ate_m.rmse (real-time trajectory)
   double are_deg = std::nan("");         // metrics.json are_deg.rmse
-  double ms_per_keyframe = std::nan(""); // run.json state_estimation_ms_per_keyframe (Table V)
-  double equivalent_fps = std::nan("");  // run.json equivalent_fps (duration / processing x frame rate)
+  // metrics.json are_unaligned_deg.rmse and alignment_rotation_deg (NaN in
+  // a metrics.json written before they existed).
+  double are_unaligned_deg = std::nan("");
+  double alignment_rotation_deg = std::nan("");
+  double ms_per_keyframe = std::nan(""); // run.json state_estimation_ms_per_keyframe (wall)
+  double equivalent_fps = std::nan("");  // run.json equivalent_fps (duration / wall processing x frame rate)
+  // run.json cpu_ms_per_keyframe and cpu_equivalent_fps: Table V (NaN in a
+  // run.json written before they existed).
+  double cpu_ms_per_keyframe = std::nan("");
+  double cpu_equivalent_fps = std::nan("");
+  int jobs = 0;  // jobs.txt: `balins ablate --jobs` of the run; 0: unknown (--emit-jobs)
   double duration_s = std::nan("");      // run.json duration_s
   double processing_s = std::nan("");    // run.json processing_s
   // run.json lm_iterations_per_window and windows_converged_fraction (NaN
@@ -31,11 +42,12 @@ RunOutcome readRunOutcome(const std::string& run_dir);
 // Writes run_dir/failure.txt: the reason and the last lines of stderr.txt.
 void recordFailure(const std::string& run_dir, const std::string& reason, int stderr_lines = 30);
 
-// Outcomes of every pair: runs[s][v] for sequences[s], variants[v].
+// Outcomes of every run: runs[s][v][t] for sequences[s], variants[v], trials[t].
 struct ResultGrid {
   std::vector<std::string> sequences;
   std::vector<std::string> variants;
-  std::vector<std::vector<RunOutcome>> runs;
+  std::vector<Trial> trials;
+  std::vector<std::vector<std::vector<RunOutcome>>> runs;
 };
 
 }  // namespace balins::ablate

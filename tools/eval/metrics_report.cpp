@@ -159,6 +159,8 @@ EvaluationMetrics metricsOf(const EvaluationResult& r) {
   m.alignment = alignmentModeName(r.options.alignment);
   m.ate_rmse_m = r.ate_m.rmse;
   m.are_rmse_deg = r.are_deg.rmse;
+  m.are_unaligned_rmse_deg = r.are_unaligned_deg.rmse;
+  m.alignment_rotation_deg = r.alignment_rotation_deg;
   if (r.rpe_translation_pct.count) {
     m.rpe_translation_pct = r.rpe_translation_pct.mean;
     m.rpe_rotation_deg_per_100m = r.rpe_rotation_deg_per_100m.mean;
@@ -202,6 +204,10 @@ EvaluationMetrics readEvaluationMetrics(const std::string& json_path) {
   m.alignment = doc.at("alignment", json_path).asString(json_path + ": alignment");
   m.ate_rmse_m = number(doc.at("ate_m", json_path), "rmse", "ate_m");
   m.are_rmse_deg = number(doc.at("are_deg", json_path), "rmse", "are_deg");
+  if (doc.has("are_unaligned_deg")) {
+    m.are_unaligned_rmse_deg = number(doc.at("are_unaligned_deg", json_path), "rmse", "are_unaligned_deg");
+    m.alignment_rotation_deg = number(doc, "alignment_rotation_deg", "");
+  }
   const JsonValue& rpe_t = doc.at("rpe_translation_pct", json_path);
   if (number(rpe_t, "count", "rpe_translation_pct") > 0) {
     m.rpe_translation_pct = number(rpe_t, "mean", "rpe_translation_pct");

@@ -17,6 +17,8 @@ struct EvaluationMetrics {
   std::string alignment;                    // "se3" | "sim3" | "none"; empty without ground truth
   double ate_rmse_m = std::nan("");
   double are_rmse_deg = std::nan("");
+  double are_unaligned_rmse_deg = std::nan("");  // before the alignment (NaN in files older than the key)
+  double alignment_rotation_deg = std::nan("");  // angle of the alignment's rotation (idem)
   double rpe_translation_pct = std::nan(""); // mean over all segments of all lengths
   double rpe_rotation_deg_per_100m = std::nan("");
   double end_to_end_m = std::nan("");       // of the estimate
