@@ -5,6 +5,14 @@ include(Catch)
 
 add_library(balins_catch_main OBJECT catch_main.cpp)
 target_link_libraries(balins_catch_main PUBLIC Catch2::Catch2)
+# Catch2's runner (command line, reporters, assertion bookkeeping) compiled
+# without optimization: at -O3 it is the second slowest file of the build,
+# compiled again in every CI pass, and the tests' own code stays optimized.
+target_compile_options(balins_catch_main PRIVATE -O0)
+
+# `balins_tests`: every test executable that CTest runs in this build (what
+# the sanitizer pass of tests/run_all.sh builds, instead of everything).
+add_custom_target(balins_tests)
 
 # Test fixtures kept in the repository (tests/data/README.md; provenance and
 # licences in third_party_notes.md). Read-only: tests write to BALINS_TEST_TMP_DIR.
@@ -12,20 +20,38 @@ set(BALINS_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # balins_add_test(<target> [SLOW] SOURCES <files...> LIBS <libs...>)
 # SLOW labels every case "slow": run in the Release pass, skipped under the
-# sanitizers (tests/run_all.sh) where they would take too long.
+# sanitizers (tests/run_all.sh) where they would take too long. With
+# BALINS_SANITIZE a SLOW executable is not built by default and not
+# registered with CTest: the sanitizer pass would build it and never run it.
 function(balins_add_test target)
   cmake_parse_arguments(ARG "SLOW" "" "SOURCES;LIBS" ${ARGN})
   set(labels "")
   if(ARG_SLOW)
     set(labels LABELS slow)
   endif()
-  add_executable(${target} ${ARG_SOURCES} $<TARGET_OBJECTS:balins_catch_main>)
+  set(not_run OFF)
+  if(ARG_SLOW AND BALINS_SANITIZE)
+    set(not_run ON)
+  endif()
+  if(not_run)
+    add_executable(${target} EXCLUDE_FROM_ALL ${ARG_SOURCES} $<TARGET_OBJECTS:balins_catch_main>)
+  else()
+    add_executable(${target} ${ARG_SOURCES} $<TARGET_OBJECTS:balins_catch_main>)
+    add_dependencies(balins_tests ${target})
+  endif()
   target_link_libraries(${target} PRIVATE Catch2::Catch2 balins_warnings ${ARG_LIBS})
+  # The tests' own files at -O1 in Release: the libraries they check keep the
+  # build's -O3, and -O3 on the Eigen-heavy test files (finite-difference
+  # Jacobians of every factor) made them most of the build's compile time.
+  # No test measures its own speed.
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
   target_compile_definitions(${target} PRIVATE
     BALINS_TEST_DATA_DIR="${BALINS_TEST_DATA_DIR}"
     BALINS_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
-  catch_discover_tests(${target} TEST_PREFIX "${target}:" PROPERTIES TIMEOUT 900 ${labels})
+  if(NOT not_run)
+    catch_discover_tests(${target} TEST_PREFIX "${target}:" PROPERTIES TIMEOUT 900 ${labels})
+  endif()
 endfunction()
 
 foreach(module solver imu lidar core tools)

@@ -50,7 +50,11 @@ step() {
     'BEGIN { printf "%-36s wall %7.1f s   cpu %7.1f s\n", n, w, u + s }' >> "$times_file"
 }
 
-minimal_flags=(-DCMAKE_BUILD_TYPE=Release -DBALINS_WITH_CHOLMOD=OFF -DBALINS_WITH_YAML=OFF
+# Ninja when installed, as in tests/run_all.sh (every folder here is new).
+generator=()
+if command -v ninja >/dev/null; then generator=(-G Ninja); fi
+
+minimal_flags=("${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DBALINS_WITH_CHOLMOD=OFF -DBALINS_WITH_YAML=OFF
                -DBALINS_BUILD_TOOLS=OFF -DBALINS_BUILD_TESTS=OFF)
 
 echo "== Embedded: minimal build, installed package, example =="
@@ -68,7 +72,7 @@ mkdir -p "$out/consumers"
 cp -r "$src/examples/package_smoke" "$src/examples/embed_estimator" "$out/consumers/"
 for project in package_smoke embed_estimator; do
   step "consumer $project: build" bash -c \
-    "cmake -S '$out/consumers/$project' -B '$out/consumers/$project/build' -DCMAKE_PREFIX_PATH='$prefix' >/dev/null \
+    "cmake -S '$out/consumers/$project' -B '$out/consumers/$project/build' ${generator[*]} -DCMAKE_PREFIX_PATH='$prefix' >/dev/null \
      && cmake --build '$out/consumers/$project/build' -j$jobs"
 done
 step "package_smoke: run" "$out/consumers/package_smoke/build/package_smoke"
@@ -92,20 +96,19 @@ if [ "${BALINS_SKIP_AARCH64:-0}" != "1" ]; then
   cross_prefix="$out/prefix-aarch64"
   toolchain="$src/cmake/toolchain-aarch64.cmake"
   rm -rf "$cross" "$cross_prefix"
-  step "aarch64: configure" cmake -S "$src" -B "$cross" -DCMAKE_TOOLCHAIN_FILE="$toolchain" \
+  step "aarch64: configure" cmake -S "$src" -B "$cross" "${generator[@]}" -DCMAKE_TOOLCHAIN_FILE="$toolchain" \
        -DCMAKE_BUILD_TYPE=Release -DBALINS_WITH_CHOLMOD=OFF -DBALINS_WITH_YAML=OFF \
        -DBALINS_BUILD_TOOLS=OFF -DBALINS_BUILD_TESTS=ON -DCMAKE_INSTALL_PREFIX="$cross_prefix" \
        > "$out/aarch64-configure.log"
   grep -- "--   target" "$out/aarch64-configure.log"
-  # Only the engine libraries and the chosen tests (not every test target).
-  step "aarch64: build engine" cmake --build "$cross" -j"$jobs" \
-       --target balins_solver balins_imu balins_lidar balins_core
-  step "aarch64: build tests" cmake --build "$cross" -j"$jobs" \
-       --target test_solver test_imu
+  # Only the engine libraries and the chosen tests (not every test target),
+  # in one build so that the tests compile while the last libraries do.
+  step "aarch64: build engine and tests" cmake --build "$cross" -j"$jobs" \
+       --target balins_solver balins_imu balins_lidar balins_core test_solver test_imu
   step "aarch64: install" cmake --install "$cross" > /dev/null
   step "aarch64: example build" bash -c \
     "cmake -S '$out/consumers/embed_estimator' -B '$out/consumers/embed_estimator/build-aarch64' \
-       -DCMAKE_TOOLCHAIN_FILE='$toolchain' -DCMAKE_PREFIX_PATH='$cross_prefix' >/dev/null \
+       ${generator[*]} -DCMAKE_TOOLCHAIN_FILE='$toolchain' -DCMAKE_PREFIX_PATH='$cross_prefix' >/dev/null \
      && cmake --build '$out/consumers/embed_estimator/build-aarch64' -j$jobs"
   aarch64-linux-gnu-readelf -h "$out/consumers/embed_estimator/build-aarch64/embed_estimator" | grep Machine
   # ctest runs each case through CMAKE_CROSSCOMPILING_EMULATOR (the toolchain's qemu).

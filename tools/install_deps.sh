@@ -6,7 +6,7 @@ set -euo pipefail
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 packages=(
-  build-essential cmake libeigen3-dev libsuitesparse-dev libnanoflann-dev libyaml-cpp-dev
+  build-essential cmake ninja-build libeigen3-dev libsuitesparse-dev libnanoflann-dev libyaml-cpp-dev
   catch2 libbz2-dev liblz4-dev
   python3-rosbag python3-sensor-msgs python3-genpy python3-roslz4
   g++-aarch64-linux-gnu qemu-user-static
