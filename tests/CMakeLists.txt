@@ -14,6 +14,16 @@ target_compile_options(balins_catch_main PRIVATE -O0)
 # the sanitizer pass of tests/run_all.sh builds, instead of everything).
 add_custom_target(balins_tests)
 
+# Unity build of the test executables: CMake compiles the files of one test
+# target BALINS_TEST_UNITY_BATCH at a time as one translation unit. A test file
+# is small; most of its compile time is parsing Catch2, Eigen and the module
+# headers and instantiating the same Eigen templates, which a batch does once.
+# Each file's anonymous-namespace helpers must then have names of their own
+# within the target (or the file gets SKIP_UNITY_BUILD_INCLUSION). OFF gives
+# one object per file: faster rebuilds after editing a single test file.
+option(BALINS_TEST_UNITY_BUILD "Compile each test executable's files in batches (unity build)" ON)
+set(BALINS_TEST_UNITY_BATCH 7 CACHE STRING "Test files per unity translation unit")
+
 # Test fixtures kept in the repository (tests/data/README.md; provenance and
 # licences in third_party_notes.md). Read-only: tests write to BALINS_TEST_TMP_DIR.
 set(BALINS_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -40,6 +50,8 @@ function(balins_add_test target)
     add_dependencies(balins_tests ${target})
   endif()
   target_link_libraries(${target} PRIVATE Catch2::Catch2 balins_warnings ${ARG_LIBS})
+  set_target_properties(${target} PROPERTIES
+    UNITY_BUILD ${BALINS_TEST_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE ${BALINS_TEST_UNITY_BATCH})
   # The tests' own files at -O1 in Release: the libraries they check keep the
   # build's -O3, and -O3 on the Eigen-heavy test files (finite-difference
   # Jacobians of every factor) made them most of the build's compile time.

@@ -29,7 +29,7 @@ using namespace balins::test;
 
 namespace {
 
-constexpr double kNoise = 0.02;  // m, along each plane's normal
+constexpr double kWindowNoise = 0.02;  // m, along each plane's normal
 
 struct Window {
   std::vector<std::vector<double>> truth, initial;  // poses [p, q]
@@ -58,7 +58,7 @@ Window makeWindow(unsigned seed, int K, int P) {
     m.t_d_ref = 0.0;
     w.motions.push_back(m);
   }
-  std::normal_distribution<double> off(0.0, kNoise);
+  std::normal_distribution<double> off(0.0, kWindowNoise);
   std::uniform_real_distribution<double> along(-2.0, 2.0), range(4.0, 12.0);
   for (int j = 0; j < P; ++j) {
     const Eigen::Vector3d dir = randomVector(rng, 1.0).normalized();
@@ -108,7 +108,7 @@ void build(const Window& w, Formulation formulation, bool eliminate_planes, Wind
     }
     if (formulation == Formulation::kPlaneLandmarks) {
       const PlaneLandmarkCluster c =
-          buildPlaneLandmark(m, w.motions, pose_values, out->extrinsic->values(), w.t_d, kNoise);
+          buildPlaneLandmark(m, w.motions, pose_values, out->extrinsic->values(), w.t_d, kWindowNoise);
       REQUIRE(c.ok());
       ParameterBlock* plane = problem.addParameterBlock(makePlaneBlock(c.blockValue(), "plane" + std::to_string(m.query)));
       plane->setEliminated(eliminate_planes);
@@ -120,7 +120,7 @@ void build(const Window& w, Formulation formulation, bool eliminate_planes, Wind
       options.fit = PlaneFitMethod::kTotalLeastSquares;
       options.second_order_curvature = formulation == Formulation::kThicknessSecondOrder;
       SamePlaneMeasurement whitened = m;
-      whitened.sigma_gamma = std::sqrt(covarianceFromSigmaEps(kNoise));  // eq. (7)
+      whitened.sigma_gamma = std::sqrt(covarianceFromSigmaEps(kWindowNoise));  // eq. (7)
       pose_blocks.push_back(out->extrinsic);
       pose_blocks.push_back(out->t_d);
       problem.addFactor(makePlanePointBaFactor(whitened, w.motions, options), pose_blocks);

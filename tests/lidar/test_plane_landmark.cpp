@@ -134,11 +134,11 @@ namespace {
 // Whitening of the factor tests: 2 cm; residuals O(1), Jacobian entries up
 // to |p^w| / sigma ~ 1e3 (plane tilt), so scale_floor 1 is far below them.
 constexpr double kSigma = 0.02;
-constexpr double kNoise = 0.03;
+constexpr double kLandmarkNoise = 0.03;
 // numeric_jacobian.h: h = 1e-6; truncation h^2 |r'''| ~ 1e-12 (15 m)^3 / sigma ~
 // 2e-7 and rounding eps |p^w| / (sigma h) ~ 1e-7 absolute against entries
 // ~1e1..1e3: relative < 1e-7. 1e-6 fails a wrong sign or transpose (O(1)).
-constexpr double kTolerance = 1e-6;
+constexpr double kLandmarkTolerance = 1e-6;
 
 std::vector<const Manifold*> landmarkManifolds() {
   return {poseManifold().get(), poseManifold().get(), scalarManifold().get(), planeManifold().get()};
@@ -173,7 +173,7 @@ Eigen::Vector4d planeNearScene(std::mt19937& rng, const Scene& s) {
 TEST_CASE("plane landmark factor: residual is the whitened point-plane distance of eqs. (5), (8)",
           "[lidar][plane_landmark]") {
   std::mt19937 rng(21);
-  const Scene s = makeScene(rng, 6, kNoise, 5);
+  const Scene s = makeScene(rng, 6, kLandmarkNoise, 5);
   const Eigen::Vector4d plane = planeNearScene(rng, s);
   const Eigen::Vector3d anchor = anchorNearScene(rng, s);
   for (int i = 0; i < 6; ++i) {
@@ -188,21 +188,21 @@ TEST_CASE("plane landmark factor: residual is the whitened point-plane distance 
 TEST_CASE("plane landmark factor: Jacobians match central differences at random states", "[lidar][plane_landmark]") {
   for (unsigned seed : {31u, 32u, 33u, 34u, 35u}) {
     std::mt19937 rng(seed);
-    const Scene s = makeScene(rng, 7, kNoise, 6);
+    const Scene s = makeScene(rng, 7, kLandmarkNoise, 6);
     const Eigen::Vector4d plane = planeNearScene(rng, s);
     const Eigen::Vector3d anchor = anchorNearScene(rng, s);
     for (int i = 0; i < 7; ++i) {
       const PlaneLandmarkFactor f(s.points_r[i], s.motions[i], kSigma, anchor);
       const JacobianCheck check = checkJacobians(f, landmarkValues(s, i, plane), landmarkManifolds());
       INFO("seed " << seed << ", point " << i << "\n" << check.report());
-      CHECK(check.passed(kTolerance));
+      CHECK(check.passed(kLandmarkTolerance));
     }
   }
 }
 
 TEST_CASE("plane landmark factor: a wrong sign in any block fails the check", "[lidar][plane_landmark]") {
   std::mt19937 rng(36);
-  const Scene s = makeScene(rng, 5, kNoise, 4);
+  const Scene s = makeScene(rng, 5, kLandmarkNoise, 4);
   const Eigen::Vector4d plane = planeNearScene(rng, s);
   const PlaneLandmarkFactor f(s.points_r[2], s.motions[2], kSigma, anchorNearScene(rng, s));
   struct Flip {
@@ -253,7 +253,7 @@ std::vector<const double*> poseValues(const Scene& s) {
 TEST_CASE("buildPlaneLandmark: TLS plane of the points at the states, one factor per point in order",
           "[lidar][plane_landmark]") {
   std::mt19937 rng(41);
-  const Scene s = makeScene(rng, 8, kNoise, 7);
+  const Scene s = makeScene(rng, 8, kLandmarkNoise, 7);
   const SamePlaneMeasurement m = measurementOf(s);
   const PlaneLandmarkCluster c = buildPlaneLandmark(m, s.motions, poseValues(s), s.extrinsic.data(), s.t_d, kSigma);
   REQUIRE(c.ok());
@@ -290,7 +290,7 @@ TEST_CASE("buildPlaneLandmark: TLS plane of the points at the states, one factor
 
 TEST_CASE("buildPlaneLandmark: degenerate points give a status, bad sizes throw", "[lidar][plane_landmark]") {
   std::mt19937 rng(42);
-  const Scene s = makeScene(rng, 5, kNoise, 4);
+  const Scene s = makeScene(rng, 5, kLandmarkNoise, 4);
   const SamePlaneMeasurement m = measurementOf(s);
   auto poses = poseValues(s);
   CHECK_THROWS_WITH(buildPlaneLandmark(m, s.motions, {poses[0]}, s.extrinsic.data(), s.t_d, kSigma),

@@ -130,14 +130,14 @@ TEST_CASE("PSD projection: PSD, identity on PSD input, nearest; the factored cla
 
 namespace {
 
-constexpr double kNoise = 0.03;
-constexpr double kSigmaGamma = 1e-3;
+constexpr double kThicknessNoise = 0.03;
+constexpr double kThicknessSigmaGamma = 1e-3;
 
 PlanePointBaFactor secondOrderFactor(const Scene& s) {
   PlanePointBaOptions options;
   options.fit = PlaneFitMethod::kTotalLeastSquares;
   options.second_order_curvature = true;
-  return PlanePointBaFactor(s.points_r, s.motions, s.newest, kSigmaGamma, options);
+  return PlanePointBaFactor(s.points_r, s.motions, s.newest, kThicknessSigmaGamma, options);
 }
 
 // Gradient J^T r of the factor (T = 6N + 7) at the given block values.
@@ -191,7 +191,7 @@ TEST_CASE("BA factor second-order term: J^T J + r d2r matches central difference
   for (unsigned seed : {71u, 72u, 73u}) {
     std::mt19937 rng(seed);
     const int N = 5 + static_cast<int>(seed % 3) * 3;  // 5, 8, 11
-    const Scene s = makeScene(rng, N, kNoise, N - 1);
+    const Scene s = makeScene(rng, N, kThicknessNoise, N - 1);
     const PlanePointBaFactor factor = secondOrderFactor(s);
     const std::vector<const double*> values = s.values();
     const std::vector<const Manifold*> manifolds = s.manifolds();
@@ -218,7 +218,7 @@ TEST_CASE("BA factor second-order term: J^T J + r d2r matches central difference
     setPlaneValues(plane, plane_value.data());
     const std::vector<Eigen::Vector3d> pw = s.worldPoints();
     std::vector<double> c(N);
-    for (int i = 0; i < N; ++i) c[i] = r / kSigmaGamma * 2.0 / N * plane.distance(pw[i]);
+    for (int i = 0; i < N; ++i) c[i] = r / kThicknessSigmaGamma * 2.0 / N * plane.distance(pw[i]);
 
     const double h = 1e-6;
     Eigen::MatrixXd fd(model.rows(), model.cols()), fd_without_drop(model.rows(), model.cols());
@@ -275,7 +275,7 @@ TEST_CASE("BA factor second-order term: J^T J + r d2r matches central difference
 TEST_CASE("BA factor second-order term: option, evaluateWithCurvature and the algebraic fit's rejection",
           "[lidar][curvature]") {
   std::mt19937 rng(74);
-  const Scene s = makeScene(rng, 7, kNoise, 6);
+  const Scene s = makeScene(rng, 7, kThicknessNoise, 6);
   const PlanePointBaFactor factor = secondOrderFactor(s);
   CHECK(factor.hasCurvature());
   CHECK(factor.typeName() == "lidar_plane_point_ba_total_least_squares_paper_second_order");
@@ -297,11 +297,11 @@ TEST_CASE("BA factor second-order term: option, evaluateWithCurvature and the al
   PlanePointBaOptions algebraic;
   algebraic.fit = PlaneFitMethod::kAlgebraic;
   algebraic.second_order_curvature = true;
-  CHECK_THROWS_WITH(PlanePointBaFactor(s.points_r, s.motions, s.newest, kSigmaGamma, algebraic),
+  CHECK_THROWS_WITH(PlanePointBaFactor(s.points_r, s.motions, s.newest, kThicknessSigmaGamma, algebraic),
                     Catch::Contains("second_order_curvature needs fit = total_least_squares"));
   PlanePointBaOptions plain;
   plain.fit = PlaneFitMethod::kTotalLeastSquares;
-  const PlanePointBaFactor gauss_newton(s.points_r, s.motions, s.newest, kSigmaGamma, plain);
+  const PlanePointBaFactor gauss_newton(s.points_r, s.motions, s.newest, kThicknessSigmaGamma, plain);
   CHECK_FALSE(gauss_newton.hasCurvature());
 }
 

@@ -26,7 +26,9 @@ namespace {
 
 constexpr double kTolerance = 1e-10;
 
-Eigen::MatrixXd randomMatrix(std::mt19937& rng, int rows, int cols) {
+// rows x cols standard normal entries. Named apart from the other test files'
+// helpers: the unity build compiles several of them as one file.
+Eigen::MatrixXd standardNormalMatrix(std::mt19937& rng, int rows, int cols) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::MatrixXd A(rows, cols);
   for (int r = 0; r < rows; ++r)
@@ -89,7 +91,7 @@ struct Scene {
   explicit Scene(unsigned seed) {
     std::mt19937 rng(seed);
     auto add = [&](int size) {
-      return problem.addParameterBlock(ParameterBlock::euclidean(randomMatrix(rng, size, 1).col(0)));
+      return problem.addParameterBlock(ParameterBlock::euclidean(standardNormalMatrix(rng, size, 1).col(0)));
     };
     a = add(2);
     c = add(1);
@@ -112,10 +114,10 @@ struct Scene {
       sizes.push_back(b->tangentSize());
       t += b->tangentSize();
     }
-    const Eigen::MatrixXd L = randomMatrix(rng, t, t);
+    const Eigen::MatrixXd L = standardNormalMatrix(rng, t, t);
     // Residuals of size ~5: beyond Huber's 0.5, rho' ~ 0.1.
-    auto f = std::make_shared<LinearFactorWithCurvature>(randomMatrix(rng, m, t), 5.0 * randomMatrix(rng, m, 1).col(0),
-                                                         L * L.transpose(), sizes);
+    auto f = std::make_shared<LinearFactorWithCurvature>(
+        standardNormalMatrix(rng, m, t), 5.0 * standardNormalMatrix(rng, m, 1).col(0), L * L.transpose(), sizes);
     problem.addFactor(f, blocks, loss);
     toys.push_back({f, blocks, loss});
   }
