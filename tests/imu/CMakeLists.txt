@@ -17,9 +17,12 @@ balins_add_test(test_imu_monte_carlo
     test_preintegration_mc.cpp
   LIBS balins_imu)
 
-# The same with 4000 realizations (~5 s Release): labelled slow.
-balins_add_test(test_imu_monte_carlo_long SLOW
-  SOURCES
-    test_preintegration_mc.cpp
-  LIBS balins_imu)
-target_compile_definitions(test_imu_monte_carlo_long PRIVATE BALINS_MC_RUNS=4000)
+# The same executable with 4000 realizations (~5 s Release), registered again
+# as test_imu_monte_carlo_long:<case> and labelled slow (not registered under
+# the sanitizers, like every SLOW test). The test spec only gives CTest's
+# generated file a name of its own.
+if(NOT BALINS_SANITIZE)
+  catch_discover_tests(test_imu_monte_carlo TEST_PREFIX "test_imu_monte_carlo_long:"
+    TEST_SPEC "[monte_carlo]" TEST_LIST test_imu_monte_carlo_long_TESTS
+    PROPERTIES TIMEOUT 900 LABELS slow ENVIRONMENT BALINS_MC_RUNS=4000)
+endif()

@@ -1,5 +1,6 @@
 // Monte-Carlo check of the preintegration covariance (500 noisy realizations;
-// 4000 in the SLOW executable test_imu_monte_carlo_long).
+// 4000 in the SLOW CTest entries test_imu_monte_carlo_long:*, the same
+// executable with BALINS_MC_RUNS=4000 in its environment).
 //
 // Each realization: the analytic trajectory's samples over 1 s at 200 Hz
 // with white noise (std density/sqrt(h) per sample) and Gauss-Markov biases
@@ -16,6 +17,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
 
 #include "imu/preintegration_factor.h"
 #include "imu_sim.h"
@@ -32,11 +36,20 @@ double chi2Quantile(double k, double z) {
 }
 constexpr double kZ995 = 2.5758293035489;  // 99 % two-sided
 
-// 500 in the regular test; the SLOW executable runs 4000 (bounds 8x tighter in
-// dof, so a covariance error of a few percent shows there).
-#ifndef BALINS_MC_RUNS
-#define BALINS_MC_RUNS 500
-#endif
+// 500 in the regular test; the SLOW entries run 4000 (bounds 8x tighter in
+// dof, so a covariance error of a few percent shows there). An environment
+// variable rather than a second build of this file: one executable serves
+// both. A value that is not a positive integer is an error, not a silent 500.
+int monteCarloRuns() {
+  const char* text = std::getenv("BALINS_MC_RUNS");
+  if (text == nullptr || *text == '\0') return 500;
+  char* end = nullptr;
+  const long runs = std::strtol(text, &end, 10);
+  if (*end != '\0' || runs < 1 || runs > 1000000) {
+    throw std::invalid_argument(std::string("BALINS_MC_RUNS is not a positive integer: ") + text);
+  }
+  return static_cast<int>(runs);
+}
 
 }  // namespace
 
@@ -44,7 +57,7 @@ TEST_CASE("preintegration covariance agrees with Monte-Carlo (NEES within chi-sq
           "[imu][preintegration][monte_carlo]") {
   const auto tr = test::AnalyticTrajectory::handheld();
   const double t0 = 0.3, T = 1.0;
-  const int runs = BALINS_MC_RUNS;
+  const int runs = monteCarloRuns();
   test::ImuSimOptions sim;
   sim.noise = toSi(r3liveBmi088Noise());
   // Larger bias instability than the preset (x 20) so that the bias blocks
