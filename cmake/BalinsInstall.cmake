@@ -62,6 +62,12 @@ if(TARGET balins_config)
     FILES_MATCHING PATTERN "*.h")
 endif()
 
+# Every library that `cmake --install` copies, as one target, so that an
+# install can be prepared without building the tools and tests
+# (tests/embedded_checks.sh).
+add_custom_target(balins_installed_libraries)
+add_dependencies(balins_installed_libraries ${_balins_installed_targets})
+
 # balins_warnings is linked PRIVATE into every library; for a static library
 # CMake still records private link dependencies ($<LINK_ONLY:...>), so the
 # target must be part of the export. Its -Wall -Wextra are BUILD_INTERFACE

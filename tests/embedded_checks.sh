@@ -2,18 +2,24 @@
 # Embedded checks, run by tests/run_all.sh after the Release and
 # sanitizer passes, or alone:  bash tests/embedded_checks.sh
 #
-#  1. Minimal build: no CHOLMOD, no yaml-cpp, no tools, no tests; only Eigen
-#     (header-only). Built, installed into a prefix.
+#  1. The Release build of tests/run_all.sh (BALINS_RELEASE_BUILD, default
+#     build/; configured and its engine libraries built here if absent)
+#     installed into a prefix.
 #  2. Two separate CMake projects built against that installed package only
 #     (copied out of the source tree first, so no path into it can leak):
 #     examples/package_smoke (balins::solver + balins::imu) and
 #     examples/embed_estimator (balins::core, the estimator fed from memory);
 #     both run and must pass their checks.
-#  3. Binary sizes and runtime dependencies (ldd) of the minimal build.
-#  4. aarch64 cross-build (cmake/toolchain-aarch64.cmake, Debian's
-#     g++-aarch64-linux-gnu): engine + the unit-test subset below, installed
-#     into an aarch64 prefix; the example cross-built against it; tests and
-#     example run under qemu-aarch64-static.
+#  3. Library and executable sizes and the runtime dependencies (ldd) of that
+#     install and example.
+#  4. The minimal configuration, cross-built for aarch64
+#     (cmake/toolchain-aarch64.cmake, Debian's g++-aarch64-linux-gnu): the
+#     engine without CHOLMOD, yaml-cpp and tools (tests on only for the subset
+#     below), installed into an aarch64 prefix; both examples cross-built
+#     against that package; the tests and both examples run under
+#     qemu-aarch64-static; sizes and NEEDED libraries. This is the build that
+#     shows the engine needs nothing but Eigen, and that its package works
+#     without CHOLMOD and yaml-cpp.
 #
 # aarch64 subset (chosen for the CI budget: see README "Embedding"):
 #   test_solver, test_imu; the example on a 12 s
@@ -26,7 +32,8 @@
 #
 # Every step's wall and CPU time goes to <dir>/step_times.txt and is printed
 # at the end. Environment: BALINS_JOBS (2), BALINS_EMBED_DIR (build-embedded),
-# BALINS_SKIP_AARCH64=1 skips part 4.
+# BALINS_RELEASE_BUILD (build), BALINS_SKIP_AARCH64=1 skips part 4 (and with
+# it the check of the minimal configuration).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 src="$(pwd)"
@@ -50,21 +57,28 @@ step() {
     'BEGIN { printf "%-36s wall %7.1f s   cpu %7.1f s\n", n, w, u + s }' >> "$times_file"
 }
 
-# Ninja when installed, as in tests/run_all.sh (every folder here is new).
+# Ninja when installed, as in tests/run_all.sh (for the folders made here).
 generator=()
 if command -v ninja >/dev/null; then generator=(-G Ninja); fi
 
-minimal_flags=("${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DBALINS_WITH_CHOLMOD=OFF -DBALINS_WITH_YAML=OFF
-               -DBALINS_BUILD_TOOLS=OFF -DBALINS_BUILD_TESTS=OFF)
+# phase <title>: a header with the clock time and the seconds since the start,
+# so that a CI log shows where its time went.
+started=$(date +%s)
+phase() { echo "== $1 == [$(date +%T), +$(( $(date +%s) - started )) s]"; }
 
-echo "== Embedded: minimal build, installed package, example =="
+phase "Embedded: Release build installed, examples against the package"
+release="${BALINS_RELEASE_BUILD:-build}"
+if [ ! -f "$release/CMakeCache.txt" ]; then
+  step "release: configure" cmake -S "$src" -B "$release" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release > /dev/null
+fi
+release="$(cd "$release" && pwd)"
+# After tests/run_all.sh everything is built and this only checks that it is
+# up to date; alone, it builds the installed libraries only.
+step "release: installed libraries" cmake --build "$release" -j"$jobs" --target balins_installed_libraries
 prefix="$out/prefix-native"
-rm -rf "$out/native" "$prefix" "$out/consumers"
-step "minimal: configure" cmake -S "$src" -B "$out/native" "${minimal_flags[@]}" \
-     -DCMAKE_INSTALL_PREFIX="$prefix" > "$out/native-configure.log"
-grep -- "--   " "$out/native-configure.log"   # the configure summary
-step "minimal: build" cmake --build "$out/native" -j"$jobs"
-step "minimal: install" cmake --install "$out/native" > /dev/null
+rm -rf "$prefix" "$out/consumers"
+step "release: install" cmake --install "$release" --prefix "$prefix" > /dev/null
+cache_value() { sed -n "s/^$1:[A-Z]*=//p" "$release/CMakeCache.txt"; }
 
 # The consumers are copied away from the source tree: they see balins only
 # through CMAKE_PREFIX_PATH.
@@ -78,10 +92,11 @@ done
 step "package_smoke: run" "$out/consumers/package_smoke/build/package_smoke"
 step "embed_estimator: run (20 s seq)" "$out/consumers/embed_estimator/build/embed_estimator" 20
 
-report="$out/minimal_build_report.txt"
+report="$out/embedded_report.txt"
 {
-  echo "minimal build (Release, static): installed libraries"
-  (cd "$prefix/lib" && ls -l ./*.a | awk '{ printf "  %-22s %9d bytes\n", $9, $5 }')
+  echo "x86-64: the Release build ($(cache_value CMAKE_BUILD_TYPE), CHOLMOD $(cache_value BALINS_WITH_CHOLMOD)," \
+       "YAML $(cache_value BALINS_WITH_YAML), static): installed libraries"
+  (cd "$prefix/lib" && ls -l ./*.a | awk '{ printf "  %-26s %9d bytes\n", $9, $5 }')
   echo "installed headers: $(find "$prefix/include" -name '*.h' | wc -l) files"
   exe="$out/consumers/embed_estimator/build/embed_estimator"
   echo "embed_estimator executable: $(stat -c %s "$exe") bytes; stripped: $(strip -o "$out/.stripped" "$exe" && stat -c %s "$out/.stripped") bytes"
@@ -91,40 +106,49 @@ report="$out/minimal_build_report.txt"
 } | tee "$report"
 
 if [ "${BALINS_SKIP_AARCH64:-0}" != "1" ]; then
-  echo "== Embedded: aarch64 cross-build, tests and example under qemu =="
+  phase "Embedded: minimal configuration cross-built for aarch64, tests and examples under qemu"
   cross="$out/aarch64"
   cross_prefix="$out/prefix-aarch64"
   toolchain="$src/cmake/toolchain-aarch64.cmake"
   rm -rf "$cross" "$cross_prefix"
+  # The minimal configuration: no CHOLMOD, no yaml-cpp, no tools. Tests are
+  # on for the two executables built below; the engine libraries do not
+  # depend on that option.
   step "aarch64: configure" cmake -S "$src" -B "$cross" "${generator[@]}" -DCMAKE_TOOLCHAIN_FILE="$toolchain" \
        -DCMAKE_BUILD_TYPE=Release -DBALINS_WITH_CHOLMOD=OFF -DBALINS_WITH_YAML=OFF \
        -DBALINS_BUILD_TOOLS=OFF -DBALINS_BUILD_TESTS=ON -DCMAKE_INSTALL_PREFIX="$cross_prefix" \
        > "$out/aarch64-configure.log"
-  grep -- "--   target" "$out/aarch64-configure.log"
+  grep -- "--   " "$out/aarch64-configure.log"   # the configure summary
   # Only the engine libraries and the chosen tests (not every test target),
   # in one build so that the tests compile while the last libraries do.
   step "aarch64: build engine and tests" cmake --build "$cross" -j"$jobs" \
-       --target balins_solver balins_imu balins_lidar balins_core test_solver test_imu
+       --target balins_installed_libraries test_solver test_imu
   step "aarch64: install" cmake --install "$cross" > /dev/null
-  step "aarch64: example build" bash -c \
-    "cmake -S '$out/consumers/embed_estimator' -B '$out/consumers/embed_estimator/build-aarch64' \
-       ${generator[*]} -DCMAKE_TOOLCHAIN_FILE='$toolchain' -DCMAKE_PREFIX_PATH='$cross_prefix' >/dev/null \
-     && cmake --build '$out/consumers/embed_estimator/build-aarch64' -j$jobs"
+  for project in package_smoke embed_estimator; do
+    step "aarch64: $project build" bash -c \
+      "cmake -S '$out/consumers/$project' -B '$out/consumers/$project/build-aarch64' \
+         ${generator[*]} -DCMAKE_TOOLCHAIN_FILE='$toolchain' -DCMAKE_PREFIX_PATH='$cross_prefix' >/dev/null \
+       && cmake --build '$out/consumers/$project/build-aarch64' -j$jobs"
+  done
   aarch64-linux-gnu-readelf -h "$out/consumers/embed_estimator/build-aarch64/embed_estimator" | grep Machine
   # ctest runs each case through CMAKE_CROSSCOMPILING_EMULATOR (the toolchain's qemu).
   step "aarch64: tests under qemu" ctest --test-dir "$cross" --output-on-failure -j"$jobs" \
        -R '^(test_solver|test_imu):' \
        -E 'LM: noisy curve fit ends at a stationary point of the cost'
+  step "aarch64: package_smoke under qemu" qemu-aarch64-static -L /usr/aarch64-linux-gnu \
+       "$out/consumers/package_smoke/build-aarch64/package_smoke"
   step "aarch64: example under qemu (12 s)" qemu-aarch64-static -L /usr/aarch64-linux-gnu \
        "$out/consumers/embed_estimator/build-aarch64/embed_estimator" 12
   {
-    echo "aarch64 (Release, static) installed libraries:"
-    (cd "$cross_prefix/lib" && ls -l ./*.a | awk '{ printf "  %-22s %9d bytes\n", $9, $5 }')
+    echo "aarch64, minimal configuration (Release, no CHOLMOD, no YAML, static): installed libraries"
+    (cd "$cross_prefix/lib" && ls -l ./*.a | awk '{ printf "  %-26s %9d bytes\n", $9, $5 }')
     echo "aarch64 embed_estimator: $(stat -c %s "$out/consumers/embed_estimator/build-aarch64/embed_estimator") bytes"
     echo "  NEEDED: $(aarch64-linux-gnu-readelf -d "$out/consumers/embed_estimator/build-aarch64/embed_estimator" \
                       | awk '/NEEDED/ { gsub(/[][]/, "", $5); printf "%s ", $5 }')"
   } | tee -a "$report"
+else
+  echo "BALINS_SKIP_AARCH64=1: the minimal configuration (no CHOLMOD, YAML, tools) was not built"
 fi
 
-echo "== Embedded: step times =="
+phase "Embedded: step times"
 cat "$times_file"

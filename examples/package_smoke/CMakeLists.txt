@@ -1,6 +1,7 @@
 # The smallest consumer of an installed balins: a separate CMake project that
 # knows nothing of the balins source tree, only the package. CI builds it
-# against the minimal install (tests/embedded_checks.sh):
+# against an install of the Release build and, cross-built, against the
+# minimal aarch64 install (tests/embedded_checks.sh):
 #   cmake -S examples/package_smoke -B build-smoke -DCMAKE_PREFIX_PATH=<prefix>
 cmake_minimum_required(VERSION 3.16)
 project(balins_package_smoke LANGUAGES CXX)
