@@ -21,13 +21,18 @@ configure() {
   fi
 }
 
-echo "== Release build and tests =="
+# phase <title>: a header with the clock time and the seconds since the start,
+# so that a CI log shows where its time went.
+started=$(date +%s)
+phase() { echo "== $1 == [$(date +%T), +$(( $(date +%s) - started )) s]"; }
+
+phase "Release build and tests"
 configure build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
 if [ "${BALINS_SKIP_SANITIZE:-0}" != "1" ]; then
-  echo "== ASan + UBSan build and tests =="
+  phase "ASan + UBSan build and tests"
   # -O1 without -g (NDEBUG as in the Release pass): the usual optimisation for ASan; it compiles the
   # Eigen-heavy code about 3x faster than -O2 -g, which keeps the whole CI run within its budget.
   configure build-sanitize -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -DNDEBUG" \
@@ -40,11 +45,12 @@ if [ "${BALINS_SKIP_SANITIZE:-0}" != "1" ]; then
     ctest --test-dir build-sanitize --output-on-failure -j"$jobs" -LE slow
 fi
 
-# Embedded checks (tests/embedded_checks.sh): minimal build, the examples
-# against the installed package, aarch64 cross-build with tests and example
-# under qemu. BALINS_SKIP_EMBEDDED=1 skips them, BALINS_SKIP_AARCH64=1 only
-# the aarch64 part.
+# Embedded checks (tests/embedded_checks.sh): the examples against an install
+# of the Release build above, the minimal configuration cross-built for
+# aarch64 with tests and examples under qemu. BALINS_SKIP_EMBEDDED=1 skips
+# them, BALINS_SKIP_AARCH64=1 only the aarch64 part.
 if [ "${BALINS_SKIP_EMBEDDED:-0}" != "1" ]; then
-  echo "== Embedded checks =="
+  phase "Embedded checks"
   bash tests/embedded_checks.sh
 fi
+phase "Done"
