@@ -69,11 +69,11 @@ std::vector<std::uint8_t> cloud(const std::string& time_field, std::uint8_t data
   return w.b;
 }
 
-struct Message {
+struct CloudMessage {
   Connection connection;
   std::vector<std::uint8_t> bytes;
   BagMessage m;
-  explicit Message(std::vector<std::uint8_t> data) : bytes(std::move(data)) {
+  explicit CloudMessage(std::vector<std::uint8_t> data) : bytes(std::move(data)) {
     connection.topic = "/points";
     connection.type = "sensor_msgs/PointCloud2";
     connection.md5sum = kPointCloud2Md5;
@@ -108,7 +108,7 @@ TEST_CASE("PointCloud2 time: every known driver layout is found and read", "[bag
   };
   for (const Case& k : cases) {
     INFO(k.layout);
-    Message msg(cloud(k.field, k.datatype, k.value));
+    CloudMessage msg(cloud(k.field, k.datatype, k.value));
     PointCloud2Stats stats;
     checkTimes(decodePointCloud2(msg.m, {}, &stats), stamp);
     CHECK(stats.time_field == k.field);
@@ -117,16 +117,16 @@ TEST_CASE("PointCloud2 time: every known driver layout is found and read", "[bag
 }
 
 TEST_CASE("PointCloud2 time: stamp at the end of the sweep, and no time field", "[bag][point_time]") {
-  Message relative(cloud("t", kUint32, [](int i) { return 1e9 * kDt * i; }));
+  CloudMessage relative(cloud("t", kUint32, [](int i) { return 1e9 * kDt * i; }));
   PointCloud2Options end;
   end.stamp_at_sweep_end = true;
   // The latest point (4 x 25 ms) falls on the stamp.
   checkTimes(decodePointCloud2(relative.m, end), kStampSec - kDt * (kPoints - 1));
   // Absolute times do not depend on what the stamp marks.
-  Message absolute(cloud("timestamp", kFloat64, [](int i) { return kStampSec + kDt * i; }));
+  CloudMessage absolute(cloud("timestamp", kFloat64, [](int i) { return kStampSec + kDt * i; }));
   checkTimes(decodePointCloud2(absolute.m, end), kStampSec);
 
-  Message none(cloud("", kFloat64, nullptr));
+  CloudMessage none(cloud("", kFloat64, nullptr));
   PointCloud2Options sweep;
   sweep.sweep_duration = 0.1;
   PointCloud2Stats stats;
@@ -138,7 +138,7 @@ TEST_CASE("PointCloud2 time: stamp at the end of the sweep, and no time field", 
 
 TEST_CASE("PointCloud2 time: layouts that do not fit name the fields and the setup keys", "[bag][point_time]") {
   // `timestamp` float64 in microseconds fits neither s nor ns.
-  Message micro(cloud("timestamp", kFloat64, [](int i) { return 1e6 * (kStampSec + kDt * i); }));
+  CloudMessage micro(cloud("timestamp", kFloat64, [](int i) { return 1e6 * (kStampSec + kDt * i); }));
   CHECK_THROWS_WITH(decodePointCloud2(micro.m), Contains("x float32, y float32, z float32, timestamp float64") &&
                                                     Contains("Hesai") && Contains("livox_ros_driver2") &&
                                                     Contains("lidar.point_time.{field, type, unit, reference}"));
@@ -154,10 +154,10 @@ TEST_CASE("PointCloud2 time: layouts that do not fit name the fields and the set
   us.time_datatype = "float32";
   CHECK_THROWS_WITH(decodePointCloud2(micro.m, us), Contains("is float64, not float32"));
   // A time-like field of no known layout (Velodyne's name in float64).
-  Message odd(cloud("time", kFloat64, [](int i) { return kDt * i; }));
+  CloudMessage odd(cloud("time", kFloat64, [](int i) { return kDt * i; }));
   CHECK_THROWS_WITH(decodePointCloud2(odd.m), Contains("no known per-point time layout") && Contains("time float64"));
   // Ouster's t read as seconds: offsets of millions of seconds.
-  Message ouster(cloud("t", kUint32, [](int i) { return 1e9 * kDt * i; }));
+  CloudMessage ouster(cloud("t", kUint32, [](int i) { return 1e9 * kDt * i; }));
   PointCloud2Options seconds;
   seconds.time_format = PointTimeFormat::kCustom;
   seconds.time_field = "t";

@@ -11,6 +11,7 @@
 #include "core/config/sensor_setup.h"
 #include "core/estimator.h"
 #include "tools/bag/pointcloud2_decoder.h"
+#include "tools/dataset/cpu_stopwatch.h"
 
 namespace balins::cli {
 
@@ -20,6 +21,7 @@ struct BagFeedOptions {
   // Polled before each message; true stops the feeding (`balins run` on
   // SIGINT / SIGTERM).
   std::function<bool()> stop;
+  dataset::CpuStopwatch* estimator_cpu = nullptr;  // if set: CPU time inside the estimator's calls
 };
 
 // The PointCloud2 decoding the setup asks for.

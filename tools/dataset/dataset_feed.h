@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/estimator.h"
+#include "tools/dataset/cpu_stopwatch.h"
 #include "tools/dataset/dataset.h"
 
 namespace balins::dataset {
@@ -29,6 +30,8 @@ struct FeedOptions {
   // Polled before each frame and each IMU sample after the last frame; true
   // stops the feeding there (`balins run` on SIGINT / SIGTERM).
   std::function<bool()> stop;
+  // If set: receives the CPU time spent inside the estimator's calls.
+  CpuStopwatch* estimator_cpu = nullptr;
 };
 
 // For each frame (in order, up to the duration): the IMU samples up to the
