@@ -55,41 +55,68 @@ bool grow(ByteBuffer& out, std::size_t used, std::size_t expected_size) {
                  " bytes the chunk header announces");
 }
 
+// A libbz2 decompression stream over src, writing into a ByteBuffer.
+class Bz2Stream {
+ public:
+  Bz2Stream(const std::uint8_t* src, std::size_t src_size) {
+    ok_ = BZ2_bzDecompressInit(&s_, 0, 0) == BZ_OK;
+    // Chunk sizes are uint32 record fields, so they fit unsigned int.
+    s_.next_in = const_cast<char*>(reinterpret_cast<const char*>(src));  // libbz2 does not write through it
+    s_.avail_in = static_cast<unsigned int>(std::min<std::size_t>(src_size, UINT_MAX));
+  }
+  ~Bz2Stream() {
+    if (ok_) BZ2_bzDecompressEnd(&s_);
+  }
+  Bz2Stream(const Bz2Stream&) = delete;
+  Bz2Stream& operator=(const Bz2Stream&) = delete;
+  bool ok() const { return ok_; }
+  // Decompresses into out's free capacity after `produced` (advanced);
+  // returns libbz2's code.
+  int step(ByteBuffer& out, std::size_t& produced) {
+    s_.next_out = reinterpret_cast<char*>(out.data.get() + produced);
+    s_.avail_out = static_cast<unsigned int>(std::min<std::size_t>(out.capacity - produced, UINT_MAX));
+    const unsigned int before = s_.avail_out;
+    const int rc = BZ2_bzDecompress(&s_);
+    produced += before - s_.avail_out;
+    return rc;
+  }
+  bool outputFull() const { return s_.avail_out == 0; }
+  bool inputUsed() const { return s_.avail_in == 0; }
+  // With the output full: true if the stream ends without another byte;
+  // throws on corrupt data.
+  bool endsNow(const std::string& where) {
+    char probe;
+    s_.next_out = &probe;
+    s_.avail_out = 1;
+    const int last = BZ2_bzDecompress(&s_);
+    if (last != BZ_OK && last != BZ_STREAM_END) {
+      throw BagError(where + ": corrupt bz2 data (libbz2 error " + std::to_string(last) + ")");
+    }
+    return last == BZ_STREAM_END && s_.avail_out == 1;
+  }
+
+ private:
+  bz_stream s_{};
+  bool ok_ = false;
+};
+
 void decompressBz2(const std::uint8_t* src, std::size_t src_size, ByteBuffer& out, std::size_t expected_size,
                    const std::string& where) {
-  bz_stream s{};
-  if (BZ2_bzDecompressInit(&s, 0, 0) != BZ_OK) throw BagError(where + ": cannot start bz2 decompression");
-  struct End {
-    bz_stream* s;
-    ~End() { BZ2_bzDecompressEnd(s); }
-  } end{&s};
-  // Chunk sizes are uint32 record fields, so they fit unsigned int.
-  s.next_in = const_cast<char*>(reinterpret_cast<const char*>(src));  // libbz2 does not write through it
-  s.avail_in = static_cast<unsigned int>(src_size);
+  Bz2Stream s(src, src_size);
+  if (!s.ok()) throw BagError(where + ": cannot start bz2 decompression");
   std::size_t produced = 0;
   out.reserve(initialCapacity(src_size, expected_size));
   for (;;) {
-    s.next_out = reinterpret_cast<char*>(out.data.get() + produced);
-    s.avail_out = static_cast<unsigned int>(std::min<std::size_t>(out.capacity - produced, UINT_MAX));
-    const unsigned int before = s.avail_out;
-    const int rc = BZ2_bzDecompress(&s);
-    produced += before - s.avail_out;
+    const int rc = s.step(out, produced);
     if (rc == BZ_STREAM_END) break;
     if (rc != BZ_OK) throw BagError(where + ": corrupt bz2 data (libbz2 error " + std::to_string(rc) + ")");
-    if (s.avail_out == 0) {
+    if (s.outputFull()) {
       if (!grow(out, produced, expected_size)) {
         // Full at the announced size: fine only if the stream ends now.
-        char probe;
-        s.next_out = &probe;
-        s.avail_out = 1;
-        const int last = BZ2_bzDecompress(&s);
-        if (last == BZ_STREAM_END && s.avail_out == 1) break;
-        if (last != BZ_OK && last != BZ_STREAM_END) {
-          throw BagError(where + ": corrupt bz2 data (libbz2 error " + std::to_string(last) + ")");
-        }
+        if (s.endsNow(where)) break;
         tooLarge(where, "bz2", expected_size);
       }
-    } else if (s.avail_in == 0) {
+    } else if (s.inputUsed()) {
       throw BagError(where + ": bz2 data truncated after " + std::to_string(src_size) + " compressed bytes");
     }
   }
@@ -148,26 +175,15 @@ void decompressLz4(const std::uint8_t* src, std::size_t src_size, ByteBuffer& ou
 }
 
 std::size_t bz2Prefix(const std::uint8_t* src, std::size_t src_size, ByteBuffer& out, std::size_t max_size) {
-  bz_stream s{};
-  if (BZ2_bzDecompressInit(&s, 0, 0) != BZ_OK) return 0;
-  struct End {
-    bz_stream* s;
-    ~End() { BZ2_bzDecompressEnd(s); }
-  } end{&s};
-  s.next_in = const_cast<char*>(reinterpret_cast<const char*>(src));
-  s.avail_in = static_cast<unsigned int>(std::min<std::size_t>(src_size, UINT_MAX));
+  Bz2Stream s(src, src_size);
+  if (!s.ok()) return 0;
   std::size_t produced = 0;
   out.reserve(initialCapacity(src_size, max_size));
   for (;;) {
-    s.next_out = reinterpret_cast<char*>(out.data.get() + produced);
-    s.avail_out = static_cast<unsigned int>(std::min<std::size_t>(out.capacity - produced, UINT_MAX));
-    const unsigned int before = s.avail_out;
-    const int rc = BZ2_bzDecompress(&s);
-    produced += before - s.avail_out;
-    if (rc != BZ_OK) return produced;  // stream end or corrupt data
-    if (s.avail_out == 0) {
+    if (s.step(out, produced) != BZ_OK) return produced;  // stream end or corrupt data
+    if (s.outputFull()) {
       if (!grow(out, produced, max_size)) return produced;
-    } else if (s.avail_in == 0) {
+    } else if (s.inputUsed()) {
       return produced;
     }
   }
