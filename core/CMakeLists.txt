@@ -10,6 +10,7 @@ add_library(balins_core
   lidar_constraints.cpp
   calibration_random_walk.cpp
   calibration_observability.cpp
+  degeneracy_projection.cpp
   sliding_window.cpp
   window_solver.cpp
   estimator.cpp

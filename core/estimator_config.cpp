@@ -159,6 +159,7 @@ void visitFailureSection(EstimatorOptions& o, Visitor& v) {
   FailureOptions& f = o.failure;
   v.integer("min_lidar_constraints", f.min_lidar_constraints);
   v.real("degeneracy_eigen_ratio", f.degeneracy_eigen_ratio);
+  v.boolean("project_degenerate_directions", f.project_degenerate_directions);
   v.real("max_position_correction", f.max_position_correction);
   v.real("max_rotation_correction_deg", f.max_rotation_correction_deg);
   v.real("max_speed", f.max_speed);

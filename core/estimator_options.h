@@ -188,6 +188,14 @@ struct FailureOptions {
   // eigenvalue of the position (or attitude) 3x3 block is below this ratio
   // of its largest (a corridor constrains no motion along its axis).
   double degeneracy_eigen_ratio = 1e-3;
+  // The LiDAR factors' information along a degenerate position direction
+  // (eigenvalue below degeneracy_eigen_ratio of the strongest) is removed
+  // (core/degeneracy_projection.h), so that the IMU alone carries it.
+  // Measured (docs/measurements.md, "Degenerate scenes"): it keeps the
+  // corridor sequence from running away (BA-LINS 248 m -> 62 m ATE) but
+  // costs BA-LINS on the other sequences, whose degenerate windows have a
+  // weak direction that the data do constrain, so false: only reported.
+  bool project_degenerate_directions = false;
   // A solve is rejected (states restored to the INS prior) when the newest
   // pose moved more than this from the INS prediction, or any value is
   // non-finite, or the newest speed exceeds max_speed.

@@ -237,6 +237,31 @@ Eigen::Matrix<double, 6, 6> newestPoseInformation(const LidarConstraints& constr
   return H;
 }
 
+Eigen::Matrix3d newestPositionNoiseFloor(const LidarConstraints& constraints) {
+  Eigen::Matrix3d F = Eigen::Matrix3d::Zero();
+  // Per plane landmark: the plane's information (all its points) and the
+  // whitening 1/sigma^2 of the newest keyframe's point(s).
+  std::vector<Eigen::Matrix3d> plane_information(constraints.planes.size(), Eigen::Matrix3d::Zero());
+  std::vector<double> newest_weight(constraints.planes.size(), 0.0);
+  FactorLinearization l;
+  for (const LidarConstraint& c : constraints.factors) {
+    if (c.plane < 0 || !linearizeFactor(c, &l)) continue;
+    const Factor& f = *c.factor;
+    const auto J_plane = jacobianOf(l, f, f.numBlocks() - 1);
+    plane_information[c.plane] += J_plane.transpose() * J_plane;
+    if (c.newest_block >= 0) newest_weight[c.plane] += jacobianOf(l, f, c.newest_block).leftCols<3>().squaredNorm();
+  }
+  for (std::size_t p = 0; p < constraints.planes.size(); ++p) {
+    if (!(newest_weight[p] > 0.0)) continue;
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(plane_information[p]);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-12 * plane_information[p].trace())) continue;
+    const Eigen::Matrix2d cov_tilt = ldlt.solve(Eigen::Matrix3d::Identity()).topLeftCorner<2, 2>();
+    const Eigen::Matrix<double, 3, 2> B = planeTangentBasis(planeFromValues(constraints.planes[p]->values()).n);
+    F += newest_weight[p] * B * cov_tilt * B.transpose();
+  }
+  return F;
+}
+
 Eigen::Vector2d degeneracyRatios(const Eigen::Matrix<double, 6, 6>& information) {
   Eigen::Vector2d ratios;
   for (int k = 0; k < 2; ++k) {

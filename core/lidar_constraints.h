@@ -73,6 +73,14 @@ PlanePointBaOptions baFactorOptions(const EstimatorOptions& options);
 // complement), since a plane fitted to the points constrains nothing by itself.
 Eigen::Matrix<double, 6, 6> newestPoseInformation(const LidarConstraints& constraints);
 
+// What newestPoseInformation's position block would hold along a direction
+// u that the scene does not constrain at all, from the noise of the fitted
+// plane landmarks' normals alone: E[(n_hat^T u)^2] / sigma^2 = u^T F u with
+// F = sum over the newest keyframe's points of B Cov(dtheta) B^T / sigma^2
+// (B: the normal's tangent basis, Cov(dtheta): its tilt covariance from the
+// cluster's points with the poses held). Zero for the other formulations.
+Eigen::Matrix3d newestPositionNoiseFloor(const LidarConstraints& constraints);
+
 // Smallest / largest eigenvalue of the position (first) and attitude (second)
 // 3x3 blocks of a 6x6 information matrix; 0 for a zero block.
 Eigen::Vector2d degeneracyRatios(const Eigen::Matrix<double, 6, 6>& information);

@@ -4,6 +4,9 @@
 #include <sstream>
 #include <utility>
 
+#include <Eigen/Eigenvalues>
+
+#include "core/degeneracy_projection.h"
 #include "core/stage_timer.h"
 #include "solver/lie.h"
 
@@ -43,6 +46,37 @@ SolverOptions windowSolverOptions(const EstimatorOptions& o) {
 }
 
 std::string keyframeLabel(const WindowKeyframe& k) { return "keyframe " + std::to_string(k.id) + ": "; }
+
+// For plane landmarks: the weakest position direction's information in
+// units of what the planes' normal noise alone would give along a
+// direction the scene does not constrain (core/lidar_constraints.h
+// newestPositionNoiseFloor): ~1 where the scene is invariant along it (a
+// corridor), well above 1 where the data constrain it, only weakly.
+std::string noiseFloorNote(const Eigen::Matrix<double, 6, 6>& information, const LidarConstraints& constraints) {
+  const Eigen::Matrix3d F = newestPositionNoiseFloor(constraints);
+  if (!(F.trace() > 0.0)) return "";
+  const Eigen::Matrix3d H = information.topLeftCorner<3, 3>();
+  const Eigen::Vector3d u = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(H).eigenvectors().col(0);
+  const double floor = u.dot(F * u);
+  if (!(floor > 0.0)) return "";
+  return "; weakest position direction " + fmt(u.dot(H * u) / floor, 1) + "x the planes' normal-noise floor";
+}
+
+// Every LiDAR factor's pose blocks get the position directions V projected
+// out (core/degeneracy_projection.h); the other blocks (plane landmarks,
+// extrinsic, t_d) keep their Jacobians.
+void projectOut(const Eigen::MatrixXd& directions, const std::vector<ConstraintKeyframe>& keyframes,
+                LidarConstraints* constraints) {
+  for (LidarConstraint& c : constraints->factors) {
+    std::vector<int> pose_blocks;
+    for (int b = 0; b < static_cast<int>(c.blocks.size()); ++b) {
+      for (const ConstraintKeyframe& k : keyframes) {
+        if (c.blocks[b] == k.pose) pose_blocks.push_back(b);
+      }
+    }
+    c.factor = std::make_shared<DegeneracyProjectedFactor>(c.factor, pose_blocks, directions);
+  }
+}
 
 }  // namespace
 
@@ -101,8 +135,9 @@ WindowSolveOutcome WindowSolver::solve(SlidingWindow& window) {
 }
 
 // The LiDAR constraints of the star around the newest keyframe, or none when
-// they are too few; a degenerate newest pose is reported (its weak direction
-// then rests on the IMU).
+// they are too few; a degenerate newest pose is reported, and its weak
+// position direction projected out of the LiDAR factors
+// (core/degeneracy_projection.h).
 LidarConstraints WindowSolver::associate(SlidingWindow& window, WindowSolveOutcome* outcome) const {
   const WindowKeyframe& newest = window.newest();
   std::vector<ConstraintKeyframe> keyframes;
@@ -120,12 +155,20 @@ LidarConstraints WindowSolver::associate(SlidingWindow& window, WindowSolveOutco
                                    "): solved on IMU and priors; " + stats.f2f.summary()});
     constraints = LidarConstraints();
   } else if (f.degeneracy_eigen_ratio > 0.0) {
-    const Eigen::Vector2d ratios = degeneracyRatios(newestPoseInformation(constraints));
+    const Eigen::Matrix<double, 6, 6> information = newestPoseInformation(constraints);
+    if (f.project_degenerate_directions) {
+      const Eigen::MatrixXd directions = degeneratePositionDirections(information, f.degeneracy_eigen_ratio);
+      if (directions.cols() > 0) projectOut(directions, keyframes, &constraints);
+    }
+    const Eigen::Vector2d ratios = degeneracyRatios(information);
     if (ratios.minCoeff() < f.degeneracy_eigen_ratio) {
       outcome->events.push_back({EventKind::kDegenerate, newest.t,
                                  keyframeLabel(newest) + "LiDAR information of the newest pose is degenerate " +
                                      "(eigenvalue ratio position " + fmt(ratios[0], 6) + ", attitude " +
-                                     fmt(ratios[1], 6) + "): the weak direction rests on the IMU"});
+                                     fmt(ratios[1], 6) + noiseFloorNote(information, constraints) + "): " +
+                                     (f.project_degenerate_directions
+                                          ? "its LiDAR information along the weak position direction is removed, which rests on the IMU"
+                                          : "solved as it is")});
     }
   }
   return constraints;

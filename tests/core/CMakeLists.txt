@@ -2,7 +2,7 @@
 # simulated sequences (need the simulator of tools/sim).
 balins_add_test(test_core
   SOURCES test_prior_factors.cpp test_calibration_random_walk.cpp test_estimator_api.cpp test_estimator_config.cpp
-          test_sliding_window.cpp test_calibration_observability.cpp
+          test_sliding_window.cpp test_calibration_observability.cpp test_degeneracy_projection.cpp
   LIBS balins_core balins_core_yaml balins_config)
 target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR})
 
