@@ -10,7 +10,9 @@
 #   lib/cmake/balins/balinsConfig.cmake, balinsConfigVersion.cmake,
 #   balinsTargets.cmake (+ FindCHOLMOD.cmake when CHOLMOD is on)
 # Imported targets: balins::solver, balins::imu, balins::lidar, balins::core,
-# and with BALINS_WITH_YAML balins::config, balins::sensor_setup and balins::core_yaml. Their INTERFACE include
+# with BALINS_WITH_YAML balins::config, balins::sensor_setup and
+# balins::core_yaml, and with the tools balins::bag (include/balins/tools/bag/,
+# the ROS1 bag reader and message decoders). Their INTERFACE include
 # directory is <prefix>/include/balins, so the in-tree include style
 # ("solver/lie.h") works unchanged in a consumer.
 include(GNUInstallDirs)
@@ -56,6 +58,20 @@ foreach(_yaml_target config sensor_setup core_yaml)
       $<INSTALL_INTERFACE:${BALINS_INSTALL_INCLUDEDIR}>)
   endif()
 endforeach()
+# The ROS1 bag reader and decoders (tools/bag), an optional component: built
+# with the tools (it needs libbz2 and liblz4), absent from the minimal
+# configuration, whose package then has no balins::bag.
+if(TARGET balins_bag)
+  list(APPEND _balins_installed_targets balins_bag)
+  list(APPEND _balins_installed_names bag)
+  set_target_properties(balins_bag PROPERTIES EXPORT_NAME bag)
+  set_target_properties(balins_lz4 PROPERTIES EXPORT_NAME internal_lz4)
+  target_include_directories(balins_bag PUBLIC $<INSTALL_INTERFACE:${BALINS_INSTALL_INCLUDEDIR}>)
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/tools/bag/"
+    DESTINATION "${BALINS_INSTALL_INCLUDEDIR}/tools/bag"
+    FILES_MATCHING PATTERN "*.h")
+  install(TARGETS balins_lz4 EXPORT balinsTargets)
+endif()
 if(TARGET balins_config)
   install(DIRECTORY "${PROJECT_SOURCE_DIR}/core/config/"
     DESTINATION "${BALINS_INSTALL_INCLUDEDIR}/core/config"
@@ -86,6 +102,11 @@ install(EXPORT balinsTargets
 
 # Values the package config needs to find the same dependencies again.
 set(BALINS_PACKAGE_COMPONENTS "${_balins_installed_names}")
+if(TARGET balins_bag)
+  set(BALINS_PACKAGE_WITH_BAG ON)
+else()
+  set(BALINS_PACKAGE_WITH_BAG OFF)
+endif()
 configure_package_config_file(
   "${CMAKE_CURRENT_LIST_DIR}/balinsConfig.cmake.in"
   "${PROJECT_BINARY_DIR}/balinsConfig.cmake"

@@ -17,10 +17,15 @@ add_library(balins_bag
   pointcloud2_decoder.cpp
   record_fields.cpp
 )
-target_include_directories(balins_bag PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(balins_bag PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_include_directories(balins_bag SYSTEM PRIVATE ${BALINS_LZ4_INCLUDE_DIR})
+# liblz4 ships no CMake package on Debian: the build links the library found
+# here, an installed balins::bag (static) links -llz4 from the consumer's
+# system paths instead of this machine's absolute path.
+add_library(balins_lz4 INTERFACE)
+target_link_libraries(balins_lz4 INTERFACE $<BUILD_INTERFACE:${BALINS_LZ4_LIBRARY}> $<INSTALL_INTERFACE:lz4>)
 # Only header types of imu/ and lidar/ (ImuSample, LidarFrame) and Eigen are
 # used, so no engine library is linked: the reader builds without the solver.
 target_link_libraries(balins_bag
   PUBLIC Eigen3::Eigen
-  PRIVATE BZip2::BZip2 ${BALINS_LZ4_LIBRARY} balins_warnings)
+  PRIVATE BZip2::BZip2 balins_lz4 balins_warnings)
