@@ -8,10 +8,14 @@ layout, topics as in the matching preset of configs/sensors/:
   livox2_pc2       PointCloud2 `timestamp` float64 absolute ns, `line`; IMU in g
   ouster           PointCloud2 `t` uint32 ns relative, `ring` uint16
   velodyne         PointCloud2 `time` float32 s relative, `ring` uint16
+  velodyne_end     the same, header.stamp at the sweep END, so every `time` is <= 0
   hesai            PointCloud2 `timestamp` float64 absolute s, header.stamp at the sweep END
   no_time          PointCloud2 without a time field (livox_ros_driver's layout); IMU in g
 
-usage: write_setup_bags.py DATASET_DIR OUTPUT_DIR [LAYOUT...]  -> OUTPUT_DIR/<layout>.bag
+usage: write_setup_bags.py [--compression none|bz2|lz4] DATASET_DIR OUTPUT_DIR [LAYOUT...]
+       -> OUTPUT_DIR/<layout>.bag (chunks uncompressed by default)
+(without LAYOUTs: every layout but velodyne_end, which only the fixture
+tests/data/rosbag/sim_campus_spinning.bag uses)
 """
 import os
 import struct
@@ -37,6 +41,7 @@ TOPICS = {
     "livox2_pc2": ("/livox/lidar", "/livox/imu", True),
     "ouster": ("/ouster/points", "/ouster/imu", False),
     "velodyne": ("/velodyne_points", "/imu/data", False),
+    "velodyne_end": ("/velodyne_points", "/imu/data", False),
     "hesai": ("/hesai/pandar", "/imu/data", False),
     "no_time": ("/livox/lidar", "/livox/imu", True),
 }
@@ -91,11 +96,12 @@ def livox_message(cls, point_cls, stamp, points):
 def pointcloud2(layout, stamp, points):
     """A PointCloud2 in `layout`: x y z intensity float32, then the layout's fields."""
     sweep_end = stamp + max(p[4] for p in points)
-    header_time = sweep_end if layout == "hesai" else stamp
+    header_time = sweep_end if layout in ("hesai", "velodyne_end") else stamp
     extra = {
         "livox2_pc2": ([("tag", 16, UINT8), ("line", 17, UINT8), ("timestamp", 18, FLOAT64)], "<BBd"),
         "ouster": ([("t", 16, UINT32), ("ring", 20, UINT16)], "<IH"),
         "velodyne": ([("ring", 16, UINT16), ("time", 18, FLOAT32)], "<Hf"),
+        "velodyne_end": ([("ring", 16, UINT16), ("time", 18, FLOAT32)], "<Hf"),
         "hesai": ([("ring", 16, UINT16), ("timestamp", 18, FLOAT64)], "<Hd"),
         "no_time": ([("tag", 16, UINT8), ("line", 17, UINT8)], "<BB"),
     }[layout]
@@ -107,6 +113,7 @@ def pointcloud2(layout, stamp, points):
             "livox2_pc2": (tag, line, (stamp + offset) * 1e9),
             "ouster": (int(round(offset * 1e9)), line),
             "velodyne": (line, offset),
+            "velodyne_end": (line, stamp + offset - sweep_end),
             "hesai": (line, stamp + offset),
             "no_time": (tag, line),
         }[layout]
@@ -116,13 +123,13 @@ def pointcloud2(layout, stamp, points):
     return cloud(header, fields, step, step * len(points), len(points), 1, data)
 
 
-def write_bag(directory, out_path, layout, imu, imu_scale, livox):
+def write_bag(directory, out_path, layout, imu, imu_scale, livox, compression):
     lidar_topic, imu_topic, in_g = TOPICS[layout]
     accel_divisor = (STANDARD_GRAVITY if in_g else 1.0) / imu_scale
     tmp = "%s.%d.tmp" % (out_path, os.getpid())
     with open(os.path.join(directory, "lidar", "index.csv")) as f:
         files = [line.split(",")[2] for line in f.readlines()[1:] if line.strip()]
-    with rosbag.Bag(tmp, "w") as bag:
+    with rosbag.Bag(tmp, "w", compression=compression) as bag:
         for row in imu:
             m = imu_message(row, accel_divisor)
             bag.write(imu_topic, m, t=m.header.stamp)
@@ -138,8 +145,12 @@ def write_bag(directory, out_path, layout, imu, imu_scale, livox):
 
 
 def main():
-    directory, out_dir = sys.argv[1], sys.argv[2]
-    layouts = sys.argv[3:] or list(TOPICS)
+    args = sys.argv[1:]
+    compression = "none"
+    if args[:1] == ["--compression"]:
+        compression, args = args[1], args[2:]
+    directory, out_dir = args[0], args[1]
+    layouts = args[2:] or [layout for layout in TOPICS if layout != "velodyne_end"]
     imu, imu_scale = read_imu(directory)
     livox = {}
     for layout, package in (("livox1_custom", "livox_ros_driver"), ("livox2_custom", "livox_ros_driver2")):
@@ -147,7 +158,7 @@ def main():
         point = genpy.dynamic.generate_dynamic(package + "/CustomMsg", cls._full_text)[package + "/CustomPoint"]
         livox[layout] = (cls, point)
     for layout in layouts:
-        write_bag(directory, os.path.join(out_dir, layout + ".bag"), layout, imu, imu_scale, livox)
+        write_bag(directory, os.path.join(out_dir, layout + ".bag"), layout, imu, imu_scale, livox, compression)
     print("wrote", ", ".join(layouts), "to", out_dir)
 
 
