@@ -5,21 +5,25 @@
 #  1. The Release build of tests/run_all.sh (BALINS_RELEASE_BUILD, default
 #     build/; configured and its engine libraries built here if absent)
 #     installed into a prefix.
-#  2. Two separate CMake projects built against that installed package only
+#  2. Three separate CMake projects built against that installed package only
 #     (copied out of the source tree first, so no path into it can leak):
-#     examples/package_smoke (balins::solver + balins::imu) and
-#     examples/embed_estimator (balins::core, the estimator fed from memory);
-#     both run and must pass their checks.
+#     examples/package_smoke (balins::solver + balins::imu),
+#     examples/embed_estimator (balins::core, the estimator fed from memory)
+#     and examples/replay_bag (balins::core + the optional balins::bag: the
+#     recording tests/data/rosbag/sim_campus_spinning.bag through the API,
+#     stamps at the sweep end); all run and must pass their checks. They
+#     compile side by side, one compile each (two at a time).
 #  3. Library and executable sizes and the runtime dependencies (ldd) of that
 #     install and example.
 #  4. The minimal configuration, cross-built for aarch64
 #     (cmake/toolchain-aarch64.cmake, Debian's g++-aarch64-linux-gnu): the
 #     engine without CHOLMOD, yaml-cpp and tools (tests on only for the subset
 #     below), installed into an aarch64 prefix; both examples cross-built
-#     against that package; the tests and both examples run under
-#     qemu-aarch64-static; sizes and NEEDED libraries. This is the build that
-#     shows the engine needs nothing but Eigen, and that its package works
-#     without CHOLMOD and yaml-cpp.
+#     against that package, and replay_bag refused at configure time (the
+#     minimal package has no balins::bag, and says so); the tests and both
+#     examples run under qemu-aarch64-static; sizes and NEEDED libraries.
+#     This is the build that shows the engine needs nothing but Eigen, and
+#     that its package works without CHOLMOD, yaml-cpp and the bag reader.
 #
 # aarch64 subset (chosen for the CI budget: see README "Embedding"):
 #   test_solver, test_imu; the example on a 12 s
@@ -66,6 +70,33 @@ if command -v ninja >/dev/null; then generator=(-G Ninja); fi
 started=$(date +%s)
 phase() { echo "== $1 == [$(date +%T), +$(( $(date +%s) - started )) s]"; }
 
+# build_consumer <project> <build dir name> <cmake args...>: configures and
+# builds one copied example, one compile at a time; its output goes to
+# <build dir>.log, printed when it fails.
+build_consumer() {
+  local project="$1" dir="$out/consumers/$1/$2"; shift 2
+  if ! { cmake -S "$out/consumers/$project" -B "$dir" "${generator[@]}" "$@" && cmake --build "$dir" -j1; } \
+       > "$dir.log" 2>&1; then
+    echo "consumer $project: build failed ($dir.log):"; cat "$dir.log"; return 1
+  fi
+}
+
+# build_consumers <build dir name> <cmake args...> -- <projects...>: the
+# first project (the longest compile) beside the others, which build one
+# after another: two compiles at a time, as the other steps.
+build_consumers() {
+  local dir="$1"; shift
+  local args=()
+  while [ "$1" != "--" ]; do args+=("$1"); shift; done
+  shift
+  local first="$1" status=0; shift
+  build_consumer "$first" "$dir" "${args[@]}" &
+  local first_pid=$!
+  for project in "$@"; do build_consumer "$project" "$dir" "${args[@]}" || status=1; done
+  wait "$first_pid" || status=1
+  return "$status"
+}
+
 phase "Embedded: Release build installed, examples against the package"
 release="${BALINS_RELEASE_BUILD:-build}"
 if [ ! -f "$release/CMakeCache.txt" ]; then
@@ -83,14 +114,13 @@ cache_value() { sed -n "s/^$1:[A-Z]*=//p" "$release/CMakeCache.txt"; }
 # The consumers are copied away from the source tree: they see balins only
 # through CMAKE_PREFIX_PATH.
 mkdir -p "$out/consumers"
-cp -r "$src/examples/package_smoke" "$src/examples/embed_estimator" "$out/consumers/"
-for project in package_smoke embed_estimator; do
-  step "consumer $project: build" bash -c \
-    "cmake -S '$out/consumers/$project' -B '$out/consumers/$project/build' ${generator[*]} -DCMAKE_PREFIX_PATH='$prefix' >/dev/null \
-     && cmake --build '$out/consumers/$project/build' -j$jobs"
-done
+cp -r "$src/examples/package_smoke" "$src/examples/embed_estimator" "$src/examples/replay_bag" "$out/consumers/"
+step "consumers: build (3 projects)" build_consumers build -DCMAKE_PREFIX_PATH="$prefix" \
+     -- embed_estimator package_smoke replay_bag
 step "package_smoke: run" "$out/consumers/package_smoke/build/package_smoke"
 step "embed_estimator: run (20 s seq)" "$out/consumers/embed_estimator/build/embed_estimator" 20
+step "replay_bag: run (7.5 s recording)" "$out/consumers/replay_bag/build/replay_bag" \
+     "$src/tests/data/rosbag/sim_campus_spinning.bag" "$src/tests/data/rosbag/sim_campus_spinning.groundtruth.txt"
 
 report="$out/embedded_report.txt"
 {
@@ -124,12 +154,17 @@ if [ "${BALINS_SKIP_AARCH64:-0}" != "1" ]; then
   step "aarch64: build engine and tests" cmake --build "$cross" -j"$jobs" \
        --target balins_installed_libraries test_solver test_imu
   step "aarch64: install" cmake --install "$cross" > /dev/null
-  for project in package_smoke embed_estimator; do
-    step "aarch64: $project build" bash -c \
-      "cmake -S '$out/consumers/$project' -B '$out/consumers/$project/build-aarch64' \
-         ${generator[*]} -DCMAKE_TOOLCHAIN_FILE='$toolchain' -DCMAKE_PREFIX_PATH='$cross_prefix' >/dev/null \
-       && cmake --build '$out/consumers/$project/build-aarch64' -j$jobs"
-  done
+  step "aarch64: consumers build (2 projects)" build_consumers build-aarch64 \
+       -DCMAKE_TOOLCHAIN_FILE="$toolchain" -DCMAKE_PREFIX_PATH="$cross_prefix" -- embed_estimator package_smoke
+  # The optional component is absent from the minimal package: a project
+  # that asks for it stops at configure time with a message naming it.
+  refused="$out/consumers/replay_bag/build-aarch64.log"
+  if cmake -S "$out/consumers/replay_bag" -B "$out/consumers/replay_bag/build-aarch64" "${generator[@]}" \
+       -DCMAKE_TOOLCHAIN_FILE="$toolchain" -DCMAKE_PREFIX_PATH="$cross_prefix" > "$refused" 2>&1 \
+     || ! grep -q "balins component 'bag' is not in this installation" "$refused"; then
+    echo "replay_bag against the minimal package: expected the missing balins::bag to be named ($refused):"
+    cat "$refused"; exit 1
+  fi
   aarch64-linux-gnu-readelf -h "$out/consumers/embed_estimator/build-aarch64/embed_estimator" | grep Machine
   # ctest runs each case through CMAKE_CROSSCOMPILING_EMULATOR (the toolchain's qemu).
   step "aarch64: tests under qemu" ctest --test-dir "$cross" --output-on-failure -j"$jobs" \
