@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -72,8 +73,10 @@ inline std::string mutate(std::vector<std::uint8_t>& b, std::mt19937_64& rng) {
 }
 
 // Runs balins with args; the run must exit 0, or 1 with an error line.
+// The stderr file is named by this process: the bag and the dataset fuzz
+// executables share kFuzzTmp and run side by side under `ctest -j`.
 inline void checkEndsCleanly(const std::vector<std::string>& args, const std::string& what) {
-  const std::string err = kFuzzTmp + "/stderr.txt";
+  const std::string err = kFuzzTmp + "/stderr_" + std::to_string(::getpid()) + ".txt";
   const int status = waitStatus(startChild(args, err));
   const std::string text = readText(err);
   INFO(what << "\nexit " << (WIFEXITED(status) ? WEXITSTATUS(status) : -1) << ", signal "
