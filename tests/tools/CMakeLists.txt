@@ -66,7 +66,7 @@ if(TARGET balins_run_results)
   balins_add_test(test_run_results SOURCES test_run_result_streams.cpp LIBS balins_run_results)
   target_include_directories(test_run_results PRIVATE ${PROJECT_SOURCE_DIR})
   if(TARGET balins)
-    balins_add_test(test_run_interrupt SLOW SOURCES test_run_interrupt.cpp LIBS balins_core balins_eval)
+    balins_add_test(test_run_interrupt SLOW SOURCES test_run_interrupt.cpp LIBS balins_core balins_core_yaml balins_eval)
     target_include_directories(test_run_interrupt PRIVATE ${PROJECT_SOURCE_DIR})
     target_compile_definitions(test_run_interrupt PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
                                BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

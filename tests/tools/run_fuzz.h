@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "tests/tools/child_process.h"
+#include "tests/tools/run_result_files.h"
 #include "tests/tools/test_bag_files.h"
 
 namespace balins::test {
@@ -31,13 +32,6 @@ inline const std::string kFuzzTmp = std::string(BALINS_TEST_TMP_DIR) + "/run_fuz
 inline std::size_t runsOr(std::size_t default_runs) {
   const char* v = std::getenv("BALINS_RUN_FUZZ_RUNS");
   return v ? static_cast<std::size_t>(std::strtoul(v, nullptr, 10)) : default_runs;
-}
-
-inline std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 // One mutation of bytes, described for the failure message.

@@ -12,6 +12,14 @@
 
 namespace balins::test {
 
+// The whole file ("" when it cannot be read: the checks on it then fail).
+inline std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 // Every line of a file; a last line without '\n' is reported as a failure
 // (the writer never leaves one).
 inline std::vector<std::string> readLines(const std::string& path) {

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "core/config/sensor_setup.h"
+#include "tests/tools/documented_result_folder.h"
 #include "tools/dataset/dataset_io.h"
 #include "tools/eval/json_value.h"
 #include "tools/eval/metrics_report.h"
@@ -31,12 +32,7 @@ namespace {
 const std::string kDir = std::string(BALINS_TEST_TMP_DIR) + "/run_bags";
 const std::string kData = kDir + "/quick_campus_10s";
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::readText;
 
 int shell(const std::string& command) { return std::system(command.c_str()); }
 
@@ -117,6 +113,12 @@ TEST_CASE("run bags: driver layouts, no time field, wrong units, input detection
       CHECK(std::abs(ate - dataset_ate) < same_as_dataset);
       CHECK_THAT(readText(out + "/summary.txt"), !Contains("WARNING"));
     }
+    // A bag run's folder as docs/result_folder.md describes it, with the
+    // resolved sensor setup that only bag runs write (and no metrics: a bag
+    // has no ground truth).
+    test::checkDocumentedResultFolder(kDir + "/run_velodyne", kData + "/groundtruth.txt",
+                                      {"metrics.json", "metrics_keyframes.json"});
+    CHECK(config::loadSensorSetup(kDir + "/run_velodyne/sensor_setup.yaml").lidar.topic == "/velodyne_points");
   }
   SECTION("a cloud without per-point time runs without deskew and says so") {
     const std::string out = kDir + "/run_no_time";

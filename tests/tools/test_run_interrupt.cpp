@@ -1,5 +1,7 @@
-// `balins run` stopped by SIGINT and by SIGTERM in the middle of a simulated
-// sequence: the exit status is 128 + the signal, every result file is there
+// `balins run` on a simulated sequence: the uninterrupted run's folder holds
+// every file docs/result_folder.md documents, with its documented columns
+// (documented_result_folder.h); stopped by SIGINT and by SIGTERM in the
+// middle, the exit status is 128 + the signal, every result file is there
 // and parseable, run.json says "interrupted", and what was written up to the
 // stop is what an uninterrupted run writes (same lines).
 #include <catch2/catch.hpp>
@@ -16,8 +18,10 @@
 #include <thread>
 #include <vector>
 
+#include "core/estimator_config.h"
 #include "core/estimator_options.h"
 #include "tests/tools/child_process.h"
+#include "tests/tools/documented_result_folder.h"
 #include "tests/tools/run_result_files.h"
 #include "tools/eval/json_value.h"
 #include "tools/eval/metrics_report.h"
@@ -122,12 +126,22 @@ void checkInterruptedFolder(const std::string& out, const std::string& reference
 
 }  // namespace
 
-TEST_CASE("balins run stopped by SIGINT and SIGTERM: complete files, the same lines as an uninterrupted run",
+// The name stays short: Catch2 2.13's console reporter aborted (std::terminate
+// in its text wrapping) on a failing case named in about 150 characters.
+TEST_CASE("balins run: the documented result files, and stopped by SIGINT or SIGTERM the lines of a whole run",
           "[cli][slow]") {
   const std::string& reference = referenceRun();
   const std::string what = reference + "/run.json";
   CHECK_FALSE(eval::JsonValue::parseFile(what).at("interrupted", what).asBool(what));
   test::checkEventsFile(reference + "/events.txt");
+  SECTION("the uninterrupted run's folder as docs/result_folder.md describes it") {
+    test::checkDocumentedResultFolder(reference, sequence() + "/groundtruth.txt", {"sensor_setup.yaml"});
+    // config.yaml: the resolved options, which read back as a config.
+    const EstimatorOptions resolved = loadEstimatorConfig(reference + "/config.yaml");
+    CHECK(estimatorConfigToYaml(resolved) == test::readText(reference + "/config.yaml"));
+    const std::string summary = test::readText(reference + "/summary.txt");
+    CHECK_THAT(summary, Catch::Contains("ATE") && Catch::Contains("ARE") && Catch::Contains("equivalent FPS"));
+  }
   for (const int signal_number : {SIGINT, SIGTERM}) {
     DYNAMIC_SECTION("signal " << signal_number) {
       const std::string out = kTmp + "/stopped_" + std::to_string(signal_number);

@@ -219,6 +219,12 @@ bool JsonValue::has(const std::string& key) const {
   return type_ == Type::kObject && object_.count(key) > 0;
 }
 
+std::vector<std::string> JsonValue::keys() const {
+  std::vector<std::string> names;
+  for (const auto& member : object_) names.push_back(member.first);
+  return names;
+}
+
 JsonValue JsonValue::parse(const std::string& text, const std::string& source_name) {
   return JsonParser(text, source_name).document();
 }

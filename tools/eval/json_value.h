@@ -24,6 +24,8 @@ class JsonValue {
   // Object member; throws when this is not an object or the key is missing.
   const JsonValue& at(const std::string& key, const std::string& what) const;
   bool has(const std::string& key) const;
+  // An object's member names, sorted; empty for any other type.
+  std::vector<std::string> keys() const;
 
   static JsonValue parse(const std::string& text, const std::string& source_name);
   static JsonValue parseFile(const std::string& path);
