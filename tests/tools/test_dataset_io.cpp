@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "tools/dataset/dataset.h"
+#include "tools/dataset/machine_load.h"
 
 using namespace balins;
 using namespace balins::dataset;
@@ -275,4 +276,17 @@ TEST_CASE("dataset: reader rejects bad input naming file and line", "[dataset]")
     writeText(ds + "/sensors.yaml", y.substr(0, at) + "R_b_r: [1, 0, 0, 0]\n" + y.substr(y.find('\n', at) + 1));
     CHECK_THROWS_WITH(Dataset::open(ds), Contains("sensors.yaml") && Contains("extrinsic.R_b_r") && Contains("bare"));
   }
+}
+
+TEST_CASE("machine load: busy ticks of the all-cores line of /proc/stat", "[dataset]") {
+  // user nice system idle iowait irq softirq steal guest guest_nice: busy =
+  // 10 + 20 + 30 + 6 + 7 + 8 (idle, iowait and the guest columns left out).
+  CHECK(busyTicks("cpu  10 20 30 400 50 6 7 8 90 100") == 81);
+  CHECK(busyTicks("cpu 10 20 30 400 50 6 7") == 73);  // no steal column
+  CHECK(busyTicks("cpu0 10 20 30 400 50 6 7 8 0 0") == -1);  // one core's line
+  CHECK(busyTicks("intr 1 2 3") == -1);
+  CHECK(busyTicks("cpu 10 20") == -1);
+  // On Linux the meter reads /proc/stat: a load in cores, never negative.
+  const double cores = OtherLoadMeter().otherCores();
+  CHECK((std::isnan(cores) || cores >= 0.0));
 }

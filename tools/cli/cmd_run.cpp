@@ -27,6 +27,7 @@
 #include "tools/cli/line_file.h"
 #include "tools/cli/run_recorder.h"
 #include "tools/cli/stop_signals.h"
+#include "tools/dataset/machine_load.h"
 #include "tools/dataset/dataset.h"
 #include "tools/dataset/dataset_feed.h"
 #include "tools/eval/metrics_report.h"
@@ -217,9 +218,10 @@ std::string jsonNumber(double v) {
 // with the machine's load) and the alignment's effect on the ARE, each line
 // starting with ",\n" to follow the keys before it.
 std::string cpuTimeJson(double estimator_cpu_s, double duration, double lidar_rate, int keyframes,
-                        int num_threads) {
+                        int num_threads, double other_load_cores) {
   std::ostringstream os;
   os << ",\n  \"estimator_cpu_s\": " << jsonNumber(estimator_cpu_s) << ",\n  \"estimator_threads\": " << num_threads
+     << ",\n  \"other_load_cores\": " << jsonNumber(other_load_cores)
      << ",\n  \"cpu_ms_per_keyframe\": " << jsonNumber(keyframes > 0 ? 1e3 * estimator_cpu_s / keyframes : std::nan(""))
      << ",\n  \"cpu_equivalent_fps\": "
      << jsonNumber(estimator_cpu_s > 0.0 ? duration / estimator_cpu_s * lidar_rate : std::nan(""));
@@ -284,6 +286,7 @@ int runRun(int argc, char** argv) {
   recorder.attach(estimator);
   installStopHandlers();
   const auto wall_start = std::chrono::steady_clock::now();
+  const dataset::OtherLoadMeter other_load;
   dataset::FeedOptions feed;
   feed.duration = args.duration;
   feed.stop = stopRequested;
@@ -296,6 +299,7 @@ int runRun(int argc, char** argv) {
   estimator_cpu.measure([&] { estimator.finish(); });
   recorder.close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double other_load_cores = other_load.otherCores();  // over the same interval as wall
   const bool interrupted = stopRequested();
   if (!estimator.isInitialized() && !interrupted) {
     throw std::runtime_error("initialization never finished: " +
@@ -373,7 +377,9 @@ int runRun(int argc, char** argv) {
       << ",\n  \"solved_windows\": " << st.solved_windows << ",\n  \"converged_windows\": " << st.converged_windows
       << ",\n  \"windows_converged_fraction\": " << jsonNumber(convergedFraction(st))
       << ",\n  \"lm_iterations_per_window\": " << jsonNumber(iterationsPerWindow(estimator.keyframeTimings()))
-      << cpuTimeJson(estimator_cpu.seconds, duration, lidar_rate, st.keyframes, options.optimization.num_threads) << alignment_json
+      << cpuTimeJson(estimator_cpu.seconds, duration, lidar_rate, st.keyframes, options.optimization.num_threads,
+                     other_load_cores)
+      << alignment_json
       << "\n}\n";
   writeFileAtomically(dir + "run.json", run.str());
   if (!args.quiet) std::fprintf(stderr, "%s", summary.str().c_str());
