@@ -26,7 +26,7 @@ const std::string kTmp = std::string(BALINS_TEST_TMP_DIR) + "/ablate_tables";
 // twice and half of them, so a table that took those would show it. The
 // unaligned ARE is are / 10, the fit's rotation are / 2.
 void writeRun(const std::string& dir, double ate, double are, double ms, double fps, double iterations = -1.0,
-              double converged = -1.0) {
+              double converged = -1.0, double other_load = -1.0) {
   makeDirectories(dir);
   std::ostringstream m;
   m << "{\"format\": \"balins-eval/1\", \"matched_poses\": 100, \"alignment\": \"se3\", "
@@ -41,6 +41,7 @@ void writeRun(const std::string& dir, double ate, double are, double ms, double 
     << ", \"cpu_ms_per_keyframe\": " << ms << ", \"cpu_equivalent_fps\": " << fps;
   if (iterations >= 0.0) r << ", \"lm_iterations_per_window\": " << iterations;
   if (converged >= 0.0) r << ", \"windows_converged_fraction\": " << converged;
+  if (other_load >= 0.0) r << ", \"other_load_cores\": " << other_load;
   r << "}\n";
   writeText(dir + "/run.json", r.str());
 }
@@ -256,7 +257,7 @@ namespace {
 // --jobs 2. proposed: CPU ms 10, 12 (seed 1) and 14, 16 (seed 2); ARE / ATE
 // 0.4 / 1.0 (seed 1) and 0.6 / 1.2 (seed 2) in the first repeats; the second
 // repeats hold ARE 9.9, which must not enter the accuracy (taken over seeds).
-AblationPlan trialPlan(const std::string& out) {
+AblationPlan trialPlan(const std::string& out, double other_load = -1.0) {
   removeTree(out);
   AblationPlan plan;
   plan.out_dir = out;
@@ -270,8 +271,8 @@ AblationPlan trialPlan(const std::string& out) {
     const bool first = t.repeat == 1;
     const std::string p = runDir(plan, "seq_a", "proposed", t), f = runDir(plan, "seq_a", "ff_lins", t);
     writeRun(p, first ? 1.0 + 0.2 * (t.seed - 1) : 9.9, first ? 0.4 + 0.2 * (t.seed - 1) : 9.9, 10.0 + 2.0 * k,
-             100.0 + 10.0 * k);
-    writeRun(f, 2.0, 0.5, 30.0, 50.0);
+             100.0 + 10.0 * k, -1.0, -1.0, other_load);
+    writeRun(f, 2.0, 0.5, 30.0, 50.0, -1.0, -1.0, other_load < 0.0 ? other_load : other_load + 0.5);
     writeText(p + "/jobs.txt", "2\n");
     writeText(f + "/jobs.txt", "2\n");
   }
@@ -336,4 +337,21 @@ TEST_CASE("ablate tables.csv and tables.json: the tables' figures and header", "
   CHECK(cpu.at("std", w).asNumber(w) == Approx(std::sqrt(20.0 / 3.0)).epsilon(1e-12));
   CHECK(cpu.at("count", w).asNumber(w) == 4);
   CHECK(cells[3].at("sequence", w).asString(w) == "Average");
+}
+
+TEST_CASE("ablate Table V note: the machine's other load beside the runs, and when it exceeds their own jobs",
+          "[ablate]") {
+  // --jobs 2: one sibling run is the ablation's own; proposed runs beside
+  // 0.9 cores, ff_lins beside 1.4 (0.4 beyond the sibling).
+  const std::string loaded = formatTables(collectResults(trialPlan(kTmp + "/load_loaded", 0.9)));
+  CHECK(loaded.find("Other processes kept 1.15 cores busy on average") != std::string::npos);
+  CHECK(loaded.find("the most beyond this ablation's own jobs: 0.40 cores. **The runs shared the machine") !=
+        std::string::npos);
+  // 0.2 beyond the sibling at most: below the quarter of a core that marks foreign work.
+  const std::string quiet = formatTables(collectResults(trialPlan(kTmp + "/load_quiet", 0.5)));
+  CHECK(quiet.find("the most beyond this ablation's own jobs: 0.00 cores.") != std::string::npos);
+  CHECK(quiet.find("shared the machine") == std::string::npos);
+  const std::string unknown = formatTables(collectResults(trialPlan(kTmp + "/load_unknown")));
+  CHECK(unknown.find("other load was not recorded") != std::string::npos);
+  CHECK(unknown.find("the variation between this ablation's runs") != std::string::npos);
 }

@@ -1,5 +1,6 @@
 #include "tools/ablate/ablate_tables.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -150,6 +151,33 @@ std::string formatTableV(const ResultGrid& g) {
   return t;
 }
 
+namespace {
+
+// What the machine ran beside the runs (run.json other_load_cores). CPU time
+// grows with other load on the same cores: the same plan at --jobs 1 gave an
+// FF-LINS average of 22.5 and, minutes later, 18.8 ms per keyframe on a
+// 2-core VM that another user loaded, each with a spread over its repeats
+// below 0.3 ms. So the spread covers the variation between this ablation's
+// runs only, and the note says when foreign load makes it too small for
+// another ablation's figures. A quarter of a core is far above what an
+// otherwise idle system's daemons use and far below the one busy process
+// that stretches the figures.
+std::string otherLoadNote(const ResultGrid& grid) {
+  const OtherLoad load = otherLoadOf(grid);
+  if (load.runs == 0) return "The machine's other load was not recorded (run.json without other_load_cores).\n";
+  std::string text = "Other processes kept " + fixed(load.mean_cores, 2) +
+                     " cores busy on average during the runs (run.json other_load_cores; the ablation's own "
+                     "--jobs count in it); the most beyond this ablation's own jobs: " +
+                     fixed(std::max(load.max_foreign_cores, 0.0), 2) + " cores.";
+  if (load.max_foreign_cores > 0.25) {
+    text += " **The runs shared the machine with other work**: their CPU time carries its slowdown, which changes "
+            "with that load, so an ablation made at another time can differ by more than the spread shown here.";
+  }
+  return text + "\n";
+}
+
+}  // namespace
+
 std::string formatTables(const ResultGrid& grid) {
   const std::size_t trials = grid.trials.size();
   std::ostringstream os;
@@ -164,8 +192,9 @@ std::string formatTables(const ResultGrid& grid) {
         " and the solver's workers; reading the data is not counted), over the keyframes; equivalent FPS = sequence"
         " duration / that CPU time x LiDAR frame rate. "
      << (trials > 1 ? "Mean ± sample standard deviation over the " + std::to_string(trials) +
-                          " runs of each cell (seeds x repeats).\n"
+                          " runs of each cell (seeds x repeats): the variation between this ablation's runs.\n"
                     : std::string("One run per cell: no spread (--repeats N gives one).\n"))
+     << "\n" << otherLoadNote(grid)
      << "\n## Table VI: AREs and ATEs with different configurations\n\n"
      << formatTableVI(grid) << "\nBefore the SE(3) fit:\n\n"
      << formatUnalignedAre(grid, false) << "\nTheir solve cost:\n\n"

@@ -64,6 +64,7 @@ RunOutcome readRunOutcome(const std::string& run_dir) {
     r.converged_fraction = optional("windows_converged_fraction");
     r.cpu_ms_per_keyframe = optional("cpu_ms_per_keyframe");
     r.cpu_equivalent_fps = optional("cpu_equivalent_fps");
+    r.other_load_cores = optional("other_load_cores");
     if (fileExists(run_dir + "/jobs.txt")) r.jobs = std::atoi(readTextFile(run_dir + "/jobs.txt").c_str());
     r.ok = true;
   } catch (const std::exception& e) {

@@ -25,6 +25,9 @@ struct RunOutcome {
   double cpu_ms_per_keyframe = std::nan("");
   double cpu_equivalent_fps = std::nan("");
   int jobs = 0;  // jobs.txt: `balins ablate --jobs` of the run; 0: unknown (--emit-jobs)
+  // run.json other_load_cores: cores busy with other processes during the
+  // run (tools/dataset/machine_load.h); NaN in a run.json without it.
+  double other_load_cores = std::nan("");
   double duration_s = std::nan("");      // run.json duration_s
   double processing_s = std::nan("");    // run.json processing_s
   // run.json lm_iterations_per_window and windows_converged_fraction (NaN

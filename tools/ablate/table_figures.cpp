@@ -44,6 +44,7 @@ CellFigures figuresOf(const ResultGrid& g, const std::vector<std::size_t>& rows,
   c.wall_ms_per_keyframe = all([](const RunOutcome& r) { return r.ms_per_keyframe; });
   c.iterations_per_window = all([](const RunOutcome& r) { return r.iterations_per_window; });
   c.converged_fraction = all([](const RunOutcome& r) { return r.converged_fraction; });
+  c.other_load_cores = all([](const RunOutcome& r) { return r.other_load_cores; });
   return c;
 }
 
@@ -97,6 +98,25 @@ std::vector<int> jobsOf(const ResultGrid& g) {
   }
   std::sort(jobs.begin(), jobs.end());
   return jobs;
+}
+
+OtherLoad otherLoadOf(const ResultGrid& g) {
+  OtherLoad load;
+  double sum = 0.0, max_foreign = -1e300;
+  for (const auto& row : g.runs) {
+    for (const auto& cell : row) {
+      for (const RunOutcome& r : cell) {
+        if (!r.ok || std::isnan(r.other_load_cores)) continue;
+        ++load.runs;
+        sum += r.other_load_cores;
+        max_foreign = std::max(max_foreign, r.other_load_cores - (std::max(r.jobs, 1) - 1));
+      }
+    }
+  }
+  if (load.runs == 0) return load;
+  load.mean_cores = sum / load.runs;
+  load.max_foreign_cores = max_foreign;
+  return load;
 }
 
 }  // namespace balins::ablate

@@ -34,7 +34,7 @@ struct CellFigures {
   int failed = 0;  // of them failed: the figures are NaN
   Figure are_deg, ate_m, are_unaligned_deg, alignment_rotation_deg;  // over seeds
   Figure cpu_ms_per_keyframe, cpu_equivalent_fps, wall_ms_per_keyframe, iterations_per_window,
-      converged_fraction;  // over every run
+      converged_fraction, other_load_cores;  // over every run
 };
 
 // Cells sequence-major in grid order, then one average per variant.
@@ -45,5 +45,15 @@ const CellFigures& cellAt(const std::vector<CellFigures>& cells, const ResultGri
                           std::size_t v);
 // The distinct `--jobs` values the grid's runs were made with, ascending (0: unknown).
 std::vector<int> jobsOf(const ResultGrid& grid);
+
+// The machine's other load over the finished runs that recorded it.
+struct OtherLoad {
+  int runs = 0;              // runs with other_load_cores
+  double mean_cores = std::nan("");
+  // The largest load beyond the ablation's own other jobs (--jobs - 1 runs
+  // beside each one; --jobs unknown counts as 1), in cores.
+  double max_foreign_cores = std::nan("");
+};
+OtherLoad otherLoadOf(const ResultGrid& grid);
 
 }  // namespace balins::ablate

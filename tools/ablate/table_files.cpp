@@ -22,7 +22,8 @@ std::vector<NamedFigure> figuresOf(const CellFigures& c) {
           {"cpu_equivalent_fps", &c.cpu_equivalent_fps},
           {"wall_ms_per_keyframe", &c.wall_ms_per_keyframe},
           {"lm_iterations_per_window", &c.iterations_per_window},
-          {"windows_converged_fraction", &c.converged_fraction}};
+          {"windows_converged_fraction", &c.converged_fraction},
+          {"other_load_cores", &c.other_load_cores}};
 }
 
 // Shortest text that reads back to the same double; `missing` for NaN.
