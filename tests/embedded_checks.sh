@@ -26,7 +26,7 @@
 #     that its package works without CHOLMOD, yaml-cpp and the bag reader.
 #
 # aarch64 subset (chosen for the CI budget: see README "Embedding"):
-#   test_solver, test_imu; the example on a 12 s
+#   test_solver, test_imu; the example on a 10 s
 #   sequence. test_lidar and the core/tools tests run natively only.
 #   Excluded case: "LM: noisy curve fit ends at a stationary point of the
 #   cost" fails on aarch64 (|grad| 1.4e-7 vs its 8.9e-8 bound: LM stops at
@@ -118,7 +118,10 @@ cp -r "$src/examples/package_smoke" "$src/examples/embed_estimator" "$src/exampl
 step "consumers: build (3 projects)" build_consumers build -DCMAKE_PREFIX_PATH="$prefix" \
      -- embed_estimator package_smoke replay_bag
 step "package_smoke: run" "$out/consumers/package_smoke/build/package_smoke"
-step "embed_estimator: run (20 s seq)" "$out/consumers/embed_estimator/build/embed_estimator" 20
+# 10 s, as under qemu: the shortest sequence the example accepts (3 s still,
+# then 24 keyframes, more than two windows) runs every one of its checks;
+# replay_bag runs the estimator over a recorded sequence beside it.
+step "embed_estimator: run (10 s seq)" "$out/consumers/embed_estimator/build/embed_estimator" 10
 step "replay_bag: run (7.5 s recording)" "$out/consumers/replay_bag/build/replay_bag" \
      "$src/tests/data/rosbag/sim_campus_spinning.bag" "$src/tests/data/rosbag/sim_campus_spinning.groundtruth.txt"
 
@@ -172,8 +175,8 @@ if [ "${BALINS_SKIP_AARCH64:-0}" != "1" ]; then
        -E 'LM: noisy curve fit ends at a stationary point of the cost'
   step "aarch64: package_smoke under qemu" qemu-aarch64-static -L /usr/aarch64-linux-gnu \
        "$out/consumers/package_smoke/build-aarch64/package_smoke"
-  step "aarch64: example under qemu (12 s)" qemu-aarch64-static -L /usr/aarch64-linux-gnu \
-       "$out/consumers/embed_estimator/build-aarch64/embed_estimator" 12
+  step "aarch64: example under qemu (10 s)" qemu-aarch64-static -L /usr/aarch64-linux-gnu \
+       "$out/consumers/embed_estimator/build-aarch64/embed_estimator" 10
   {
     echo "aarch64, minimal configuration (Release, no CHOLMOD, no YAML, static): installed libraries"
     (cd "$cross_prefix/lib" && ls -l ./*.a | awk '{ printf "  %-26s %9d bytes\n", $9, $5 }')
