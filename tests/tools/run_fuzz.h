@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "tests/tools/child_process.h"
+#include "tests/tools/run_result_files.h"
 #include "tests/tools/test_bag_files.h"
 
 namespace balins::test {
@@ -30,13 +32,6 @@ inline const std::string kFuzzTmp = std::string(BALINS_TEST_TMP_DIR) + "/run_fuz
 inline std::size_t runsOr(std::size_t default_runs) {
   const char* v = std::getenv("BALINS_RUN_FUZZ_RUNS");
   return v ? static_cast<std::size_t>(std::strtoul(v, nullptr, 10)) : default_runs;
-}
-
-inline std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 // One mutation of bytes, described for the failure message.
@@ -72,8 +67,10 @@ inline std::string mutate(std::vector<std::uint8_t>& b, std::mt19937_64& rng) {
 }
 
 // Runs balins with args; the run must exit 0, or 1 with an error line.
+// The stderr file is named by this process: the bag and the dataset fuzz
+// executables share kFuzzTmp and run side by side under `ctest -j`.
 inline void checkEndsCleanly(const std::vector<std::string>& args, const std::string& what) {
-  const std::string err = kFuzzTmp + "/stderr.txt";
+  const std::string err = kFuzzTmp + "/stderr_" + std::to_string(::getpid()) + ".txt";
   const int status = waitStatus(startChild(args, err));
   const std::string text = readText(err);
   INFO(what << "\nexit " << (WIFEXITED(status) ? WEXITSTATUS(status) : -1) << ", signal "
