@@ -117,3 +117,10 @@ TEST_CASE("JSON reader: values, escapes and errors with line and column", "[eval
   CHECK_THAT(error("[01]"), Contains("expected ',' or ']'"));
   CHECK_THAT(error(std::string(100, '[')), Contains("nesting deeper"));
 }
+
+TEST_CASE("jsonString quotes any string so that the reader gives it back", "[eval][json]") {
+  const std::string text = "/data/a \"b\"\\c\n\td\x01/\xc3\xa9t\xc3\xa9";
+  const std::string quoted = jsonString(text);
+  CHECK(quoted == "\"/data/a \\\"b\\\"\\\\c\\u000a\\u0009d\\u0001/\xc3\xa9t\xc3\xa9\"");
+  CHECK(JsonValue::parse(quoted, "quoted").asString("quoted") == text);
+}

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <utility>
 
+#include "tools/eval/json_value.h"
+
 namespace balins::ablate {
 namespace {
 
@@ -33,19 +35,6 @@ std::string number(double v, const char* missing) {
   os.precision(17);
   os << v;
   return os.str();
-}
-
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    if (static_cast<unsigned char>(ch) < 0x20) {
-      out += ' ';
-      continue;
-    }
-    out += ch;
-  }
-  return out + "\"";
 }
 
 std::string jobsText(const std::vector<int>& jobs) {
@@ -109,16 +98,16 @@ std::string tablesCsv(const std::vector<CellFigures>& cells) {
 
 std::string tablesJson(const TablesHeader& h, const std::vector<CellFigures>& cells) {
   std::ostringstream os;
-  os << "{\n  \"format\": \"balins-ablate-tables/1\",\n  \"command\": " << jsonString(h.command_line)
-     << ",\n  \"balins\": " << jsonString(h.version) << ",\n  \"cpu\": " << jsonString(h.cpu)
-     << ",\n  \"date\": " << jsonString(h.date) << ",\n  \"base_config\": " << jsonString(h.base_config)
+  os << "{\n  \"format\": \"balins-ablate-tables/1\",\n  \"command\": " << eval::jsonString(h.command_line)
+     << ",\n  \"balins\": " << eval::jsonString(h.version) << ",\n  \"cpu\": " << eval::jsonString(h.cpu)
+     << ",\n  \"date\": " << eval::jsonString(h.date) << ",\n  \"base_config\": " << eval::jsonString(h.base_config)
      << ",\n  \"seeds\": [" << h.seeds << "],\n  \"repeats\": " << h.repeats << ",\n  \"duration\": "
-     << jsonString(h.duration) << ",\n  \"jobs\": [";
+     << eval::jsonString(h.duration) << ",\n  \"jobs\": [";
   for (std::size_t i = 0; i < h.jobs.size(); ++i) os << (i ? ", " : "") << (h.jobs[i] > 0 ? std::to_string(h.jobs[i]) : "null");
   os << "],\n  \"cells\": [";
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const CellFigures& c = cells[i];
-    os << (i ? "," : "") << "\n    {\"sequence\": " << jsonString(c.sequence) << ", \"variant\": " << jsonString(c.variant)
+    os << (i ? "," : "") << "\n    {\"sequence\": " << eval::jsonString(c.sequence) << ", \"variant\": " << eval::jsonString(c.variant)
        << ", \"runs\": " << c.runs << ", \"failed\": " << c.failed;
     for (const NamedFigure& f : figuresOf(c)) {
       os << ", \"" << f.first << "\": {\"mean\": " << number(f.second->mean, "null")

@@ -1,6 +1,6 @@
 // A small strict JSON reader (RFC 8259 subset: no \u surrogate pairs beyond
-// the BMP), for reading back the metrics files balins writes. Errors name the
-// source, line and column.
+// the BMP), for reading back the metrics files balins writes, and the string
+// quoting its writers share. Errors name the source, line and column.
 #pragma once
 
 #include <map>
@@ -39,5 +39,10 @@ class JsonValue {
   std::vector<JsonValue> array_;
   std::map<std::string, JsonValue> object_;
 };
+
+// s as a JSON string literal, quotes included: '"' and '\\' escaped, control
+// characters as \u00XX; other bytes (UTF-8) as they are, so JsonValue reads
+// back the same string.
+std::string jsonString(const std::string& s);
 
 }  // namespace balins::eval
