@@ -1,10 +1,12 @@
-// Result folders: discovery of ground truth and estimates by name, labels,
-// metrics files, and the errors for a missing folder or missing estimates.
+// Result folders: discovery of ground truth (by name, or recorded in run.json)
+// and estimates by name, labels, metrics files, and the errors for a missing
+// folder, missing estimates or a recorded ground truth that has gone.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
 #include <string>
 
+#include "tools/eval/json_value.h"
 #include "tools/eval/metrics_report.h"
 #include "tools/eval/result_folder.h"
 
@@ -81,4 +83,48 @@ TEST_CASE("Result folder names are options; errors name what is missing", "[eval
   CHECK_THROWS_WITH(evaluateResultFolder(dir), Contains("no estimate found") &&
                                                    Contains("trajectory_realtime.tum trajectory_keyframes.tum"));
   CHECK_THROWS_WITH(evaluateResultFolder(dir + "/missing"), Contains("missing: not a folder"));
+}
+
+TEST_CASE("A result folder's run.json names its ground truth; explicit and in-folder ground truth win",
+          "[eval][folder]") {
+  const std::string dir = freshFolder("run_recorded_gt");
+  const std::string truth_dir = freshFolder("run_recorded_gt_truth");
+  const std::string truth = truth_dir + "/groundtruth.txt";
+  writeTumTrajectory(truth, line(0.0, 30));
+  writeTumTrajectory(dir + "/trajectory_realtime.txt", line(0.03, 30));
+  writeTextFile(dir + "/run.json", "{\"format\": \"balins-run/1\", \"groundtruth\": " + jsonString(truth) + "}\n");
+  CHECK(recordedGroundTruth(dir) == truth);
+  const ResultFolderEvaluation recorded = evaluateResultFolder(dir);
+  CHECK(recorded.gt_path == truth);
+  REQUIRE(recorded.estimates.at(0).result.has_value());
+  CHECK(recorded.estimates[0].result->ate_m.rmse > 0.0);
+
+  // A ground truth given, or one put into the folder, is taken over the record.
+  const std::string other = truth_dir + "/other.tum";
+  writeTumTrajectory(other, line(0.03, 30));
+  ResultFolderOptions given;
+  given.gt_path = other;
+  CHECK(evaluateResultFolder(dir, given).estimates[0].result->ate_m.rmse < 1e-9);
+  writeTumTrajectory(dir + "/groundtruth.tum", line(0.03, 30));
+  CHECK(evaluateResultFolder(dir).gt_path == dir + "/groundtruth.tum");
+  fs::remove(dir + "/groundtruth.tum");
+
+  // Moved away: the error names run.json and the recorded path; a given one still works.
+  fs::rename(truth, truth_dir + "/moved.txt");
+  CHECK_THROWS_WITH(recordedGroundTruth(dir), Contains(dir + "/run.json") && Contains(truth) &&
+                                                  Contains("no longer exists") && Contains("--gt"));
+  CHECK_THROWS_WITH(evaluateResultFolder(dir), Contains(truth) && Contains("no longer exists"));
+  CHECK(evaluateResultFolder(dir, given).gt_path == other);
+}
+
+TEST_CASE("A run.json without ground truth (null, or no key) gives none", "[eval][folder]") {
+  const std::string dir = freshFolder("run_recorded_null");
+  writeTumTrajectory(dir + "/trajectory_realtime.txt", line(0.0, 10));
+  writeTextFile(dir + "/run.json", "{\"format\": \"balins-run/1\", \"groundtruth\": null}\n");
+  CHECK(recordedGroundTruth(dir).empty());
+  CHECK_FALSE(evaluateResultFolder(dir).estimates[0].result.has_value());
+  writeTextFile(dir + "/run.json", "{\"format\": \"balins-run/1\"}\n");
+  CHECK(recordedGroundTruth(dir).empty());
+  writeTextFile(dir + "/run.json", "{\"format\": \"balins-run/1\", \"groundtruth\": 3}\n");
+  CHECK_THROWS_WITH(recordedGroundTruth(dir), Contains("run.json: groundtruth"));
 }

@@ -22,8 +22,8 @@ const char* kPlotUsage =
     "usage: balins plot RESULT_DIR [options]        a run's result folder\n"
     "       balins plot --gt GT --est EST [--est ...] --out DIR\n"
     "\n"
-    "  --gt FILE                ground truth (TUM); default RESULT_DIR/groundtruth.tum (or .txt);\n"
-    "                           `balins run` does not copy it: pass DATASET/groundtruth.txt\n"
+    "  --gt FILE                ground truth (TUM); default RESULT_DIR/groundtruth.tum (or .txt),\n"
+    "                           else the one `balins run` recorded in RESULT_DIR/run.json\n"
     "  --est [LABEL=]FILE       an estimate (TUM); repeat to compare several (label: file stem)\n"
     "  --out DIR                output folder (default RESULT_DIR/plots)\n"
     "  --gt-name NAME           ground-truth file in a result folder (default groundtruth.tum|.txt)\n"
@@ -134,6 +134,7 @@ int runPlot(int argc, char** argv) {
       if (result_dir.empty() || !gt_path.empty()) break;
       if (fs::exists(fs::path(result_dir) / name)) gt_path = (fs::path(result_dir) / name).string();
     }
+    if (!result_dir.empty() && gt_path.empty()) gt_path = eval::recordedGroundTruth(result_dir);
     if (estimates.empty() || (result_dir.empty() && out_dir.empty())) {
       std::fputs(kPlotUsage, stderr);
       return 2;

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "tools/eval/json_value.h"
 #include "tools/eval/metrics_report.h"
 
 namespace balins::eval {
@@ -14,6 +15,20 @@ std::string labelFromTrajectoryPath(const std::string& path) {
   const std::string prefix = "trajectory_";
   if (stem.rfind(prefix, 0) == 0 && stem.size() > prefix.size()) stem = stem.substr(prefix.size());
   return stem;
+}
+
+std::string recordedGroundTruth(const std::string& folder) {
+  const fs::path run_json = fs::path(folder) / "run.json";
+  if (!fs::exists(run_json)) return "";
+  const std::string what = run_json.string();
+  const JsonValue run = JsonValue::parseFile(what);
+  if (!run.has("groundtruth") || run.at("groundtruth", what).isNull()) return "";
+  const std::string path = run.at("groundtruth", what).asString(what + ": groundtruth");
+  if (!fs::exists(path)) {
+    throw std::runtime_error(what + " records the ground truth " + path +
+                             ", which no longer exists (moved or deleted?): give it with --gt FILE");
+  }
+  return path;
 }
 
 ResultFolderEvaluation evaluateResultFolder(const std::string& folder,
@@ -30,6 +45,7 @@ ResultFolderEvaluation evaluateResultFolder(const std::string& folder,
         break;
       }
     }
+    if (out.gt_path.empty()) out.gt_path = recordedGroundTruth(folder);
   }
   if (!out.gt_path.empty()) out.gt = readTumTrajectory(out.gt_path);
 

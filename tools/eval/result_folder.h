@@ -4,6 +4,9 @@
 // Folder layout (names are options; ".txt" is accepted as well as ".tum",
 // since `balins run` writes trajectory_*.txt):
 //   groundtruth.tum            ground truth (optional: loop sequences have none)
+//   run.json                   `balins run` records there the ground truth it
+//                              used ("groundtruth": absolute path or null),
+//                              taken when the folder holds none of its own
 //   trajectory_realtime.tum    causal IMU-rate poses (what a robot would use)
 //   trajectory_keyframes.tum   keyframe states as they leave the window
 // Each estimate found is labelled by its file stem without "trajectory_"
@@ -25,7 +28,7 @@ struct ResultFolderOptions {
   // Looked for in this order; missing files are skipped, but at least one must exist.
   std::vector<std::string> estimate_names = {"trajectory_realtime.tum", "trajectory_keyframes.tum",
                                              "trajectory_realtime.txt", "trajectory_keyframes.txt"};
-  std::string gt_path;             // if set, used instead of <folder>/<gt_names>
+  std::string gt_path;             // if set, used instead of <folder>/<gt_names> and run.json's
   EvaluationOptions evaluation;
 };
 
@@ -47,9 +50,17 @@ struct ResultFolderEvaluation {
 // "realtime" from "trajectory_realtime.tum"; "a" from "dir/a.tum".
 std::string labelFromTrajectoryPath(const std::string& path);
 
-// Reads and evaluates the folder. Throws std::runtime_error when the folder
-// does not exist, when no estimate is found (the message lists the names
-// looked for), or on any bad file (file:line from the TUM reader).
+// The ground truth a `balins run` folder records: run.json's "groundtruth";
+// "" when the folder has no run.json or it records none (null, or a run.json
+// written before the key existed). Throws std::runtime_error naming the path
+// when the recorded file no longer exists, or on a malformed run.json.
+std::string recordedGroundTruth(const std::string& folder);
+
+// Reads and evaluates the folder. The ground truth: options.gt_path, else
+// the first of <folder>/<gt_names>, else recordedGroundTruth(folder). Throws
+// std::runtime_error when the folder does not exist, when no estimate is
+// found (the message lists the names looked for), when the recorded ground
+// truth is gone, or on any bad file (file:line from the TUM reader).
 ResultFolderEvaluation evaluateResultFolder(const std::string& folder,
                                             const ResultFolderOptions& options = {});
 
