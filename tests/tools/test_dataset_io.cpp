@@ -115,6 +115,8 @@ TEST_CASE("dataset: directory round trip", "[dataset]") {
   }
   REQUIRE(ds.groundTruth().size() == 400);
   CHECK(ds.groundTruth()[7].p_w_b.x() == 0.07);
+  CHECK(fs::path(ds.groundTruthPath()).is_absolute());
+  CHECK(fs::equivalent(ds.groundTruthPath(), dir + "/groundtruth.txt"));
   const auto states = readGroundTruthStates(dir + "/groundtruth_states.csv");
   CHECK(states[5].v_w.x() == 2.0);
   CHECK(states[5].bg.x() == 1e-4);

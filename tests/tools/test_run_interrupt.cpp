@@ -3,7 +3,8 @@
 // (documented_result_folder.h); stopped by SIGINT and by SIGTERM in the
 // middle, the exit status is 128 + the signal, every result file is there
 // and parseable, run.json says "interrupted", and what was written up to the
-// stop is what an uninterrupted run writes (same lines).
+// stop is what an uninterrupted run writes (same lines); `balins eval` and
+// `balins plot` of the uninterrupted folder find the ground truth it records.
 #include <catch2/catch.hpp>
 
 #include <signal.h>
@@ -14,8 +15,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/estimator_config.h"
@@ -124,6 +127,47 @@ void checkInterruptedFolder(const std::string& out, const std::string& reference
   test::checkEventsFile(out + "/events.txt");
 }
 
+// Puts a file back where it was when the scope ends, also on a failed REQUIRE.
+struct MovedFile {
+  MovedFile(std::string from, std::string to) : from_(std::move(from)), to_(std::move(to)) {
+    REQUIRE(std::rename(from_.c_str(), to_.c_str()) == 0);
+  }
+  ~MovedFile() { std::rename(to_.c_str(), from_.c_str()); }
+  std::string from_, to_;
+};
+
+// run.json and summary.txt name the sequence's ground truth; `balins eval`
+// and `balins plot` of the folder use it without being told, and once it has
+// been moved fail with an error naming it, unless it is given.
+void checkRecordedGroundTruth(const std::string& reference) {
+  const std::string truth = sequence() + "/groundtruth.txt";
+  const std::string what = reference + "/run.json";
+  const std::string recorded = eval::JsonValue::parseFile(what).at("groundtruth", what).asString(what);
+  CHECK(recorded.front() == '/');
+  CHECK(std::filesystem::equivalent(recorded, truth));
+  CHECK_THAT(test::readText(reference + "/summary.txt"), Catch::Contains("ground truth     " + recorded + "\n"));
+
+  const std::string json = kTmp + "/eval_of_folder.json";
+  std::remove(json.c_str());
+  REQUIRE(test::runChild({BALINS_EXECUTABLE, "eval", reference, "--json", json}, json + ".stderr") == 0);
+  // The same trajectory against the same ground truth as the run's own metrics.
+  CHECK(eval::readEvaluationMetrics(json).ate_rmse_m == eval::readEvaluationMetrics(reference + "/metrics.json").ate_rmse_m);
+  const std::string plots = kTmp + "/plots_of_folder";
+  std::filesystem::remove_all(plots);
+  REQUIRE(test::runChild({BALINS_EXECUTABLE, "plot", reference, "--out", plots}, plots + ".stderr") == 0);
+  CHECK(std::filesystem::exists(plots + "/position_errors.svg"));  // written with ground truth only
+
+  const MovedFile moved(truth, truth + ".moved");
+  const std::vector<std::vector<std::string>> commands = {{BALINS_EXECUTABLE, "eval", reference, "--json", json},
+                                                          {BALINS_EXECUTABLE, "plot", reference, "--out", plots}};
+  for (const auto& command : commands) {
+    const std::string err = kTmp + "/" + command[1] + "_moved_truth.stderr";
+    CHECK(test::runChild(command, err) == 1);
+    CHECK_THAT(test::readText(err), Catch::Contains(recorded) && Catch::Contains("no longer exists"));
+  }
+  CHECK(test::runChild({BALINS_EXECUTABLE, "eval", reference, "--gt", truth + ".moved"}, json + ".stderr") == 0);
+}
+
 }  // namespace
 
 // The name stays short: Catch2 2.13's console reporter aborted (std::terminate
@@ -142,6 +186,7 @@ TEST_CASE("balins run: the documented result files, and stopped by SIGINT or SIG
     const std::string summary = test::readText(reference + "/summary.txt");
     CHECK_THAT(summary, Catch::Contains("ATE") && Catch::Contains("ARE") && Catch::Contains("equivalent FPS"));
   }
+  SECTION("the ground truth recorded for plot and eval") { checkRecordedGroundTruth(reference); }
   for (const int signal_number : {SIGINT, SIGTERM}) {
     DYNAMIC_SECTION("signal " << signal_number) {
       const std::string out = kTmp + "/stopped_" + std::to_string(signal_number);

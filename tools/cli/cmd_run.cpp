@@ -30,6 +30,7 @@
 #include "tools/dataset/machine_load.h"
 #include "tools/dataset/dataset.h"
 #include "tools/dataset/dataset_feed.h"
+#include "tools/eval/json_value.h"
 #include "tools/eval/metrics_report.h"
 #include "tools/eval/trajectory_metrics.h"
 #include "tools/eval/tum_trajectory.h"
@@ -58,6 +59,8 @@ const char* kRunUsage =
     "calibration.csv (extrinsic and t_d after every solve), timings.csv (per keyframe),\n"
     "events.txt, summary.txt, run.json, and with groundtruth.txt metrics.json (ATE/ARE of the\n"
     "real-time trajectory, format balins-eval/1) and metrics_keyframes.json (docs/result_folder.md).\n"
+    "run.json and summary.txt record groundtruth.txt's absolute path (not copied), where\n"
+    "`balins plot RESULT_DIR` and `balins eval RESULT_DIR` find it.\n"
     "Trajectories, calibration, timings and events are written as they are produced. SIGINT or\n"
     "SIGTERM stops reading, flushes the window and writes every file (run.json \"interrupted\": true);\n"
     "the exit status is then 130 or 143.\n";
@@ -361,6 +364,9 @@ int runRun(int argc, char** argv) {
             << kf_ate << " m / " << kf_are << " deg (SE(3)-aligned RMSE)\n"
             << alignmentSummary(rt);
   }
+  // Recorded for `balins plot` and `balins eval` of this folder, which has no copy of it.
+  const std::string gt_path = has_dataset ? ds.groundTruthPath() : "";
+  summary << "ground truth     " << (gt_path.empty() ? "none" : gt_path) << "\n";
   writeFileAtomically(dir + "summary.txt", summary.str());
   std::ostringstream run;
   run << "{\n  \"format\": \"balins-run/1\",\n  \"interrupted\": " << (interrupted ? "true" : "false")
@@ -380,6 +386,7 @@ int runRun(int argc, char** argv) {
       << cpuTimeJson(estimator_cpu.seconds, duration, lidar_rate, st.keyframes, options.optimization.num_threads,
                      other_load_cores)
       << alignment_json
+      << ",\n  \"groundtruth\": " << (gt_path.empty() ? "null" : eval::jsonString(gt_path))
       << "\n}\n";
   writeFileAtomically(dir + "run.json", run.str());
   if (!args.quiet) std::fprintf(stderr, "%s", summary.str().c_str());

@@ -33,6 +33,8 @@ Dataset Dataset::open(const std::string& dir, const DatasetReadOptions& options)
   ds.frames_ = readFrameIndex((fs::path(dir) / "lidar" / "index.csv").string());
   const fs::path gt = fs::path(dir) / "groundtruth.txt";
   if (fs::exists(gt)) ds.groundtruth_ = eval::readTumTrajectory(gt.string());
+  // Absolute: a result folder records it, and is read from other directories.
+  if (!ds.groundtruth_.empty()) ds.groundtruth_path_ = fs::absolute(gt).lexically_normal().string();
   const fs::path truth = fs::path(dir) / "truth.yaml";
   if (fs::exists(truth)) {
     ds.truth_ = readTruthYaml(truth.string());

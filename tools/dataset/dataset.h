@@ -7,6 +7,7 @@
 //   ds.frameCount(), ds.frameIndex(i)  the index entries (timestamp on the LiDAR clock)
 //   ds.readFrame(i)         LidarFrame, read and validated on demand (lidar/NNNNNN.ply)
 //   ds.groundTruth()        TUM poses (eval::StampedPose) if groundtruth.txt exists
+//   ds.groundTruthPath()    its absolute path ("" without ground truth)
 //   ds.hasTruth(), ds.truth()  truth.yaml of simulated data (true extrinsic, t_d, ...)
 //   ds.notes()              what the reader converted ("IMU acceleration read in g, scaled by 9.80665")
 // Every problem is a DatasetError naming the file and line / record.
@@ -43,6 +44,8 @@ class Dataset {
   LidarFrame readFrame(std::size_t i) const;
   bool hasGroundTruth() const { return !groundtruth_.empty(); }
   const eval::Trajectory& groundTruth() const { return groundtruth_; }
+  // groundtruth.txt's absolute path; "" without ground truth.
+  const std::string& groundTruthPath() const { return groundtruth_path_; }
   bool hasTruth() const { return has_truth_; }
   const DatasetTruth& truth() const { return truth_; }
   const std::vector<std::string>& notes() const { return notes_; }
@@ -53,6 +56,7 @@ class Dataset {
   std::vector<ImuSample> imu_;
   std::vector<FrameIndexEntry> frames_;
   eval::Trajectory groundtruth_;
+  std::string groundtruth_path_;
   bool has_truth_ = false;
   DatasetTruth truth_;
   std::vector<std::string> notes_;
