@@ -80,6 +80,36 @@ void rateSpread(const std::deque<ImuSample>& samples, double span, float* gyro_s
   *accel_std = stdOf(a_sum, a_sq);
 }
 
+// The 1-sigma uncertainty of a state carried across an IMU gap of T seconds
+// on the line between the two samples around it. The true rates stray from
+// that line by about the spread s_w, s_f of the last second's rates (the
+// bridging's model, ImuSample::bridged_*_std), taken as one error held over
+// the whole gap, and by the sensor's white noise N_w, N_a:
+//   attitude  s_w T                              (+) N_w sqrt(T)
+//   velocity  s_f T + g s_w T^2 / 2              (+) N_a sqrt(T)
+//   position  s_f T^2 / 2 + g s_w T^3 / 6        (+) N_a sqrt(T^3 / 3)
+// (a tilt error turns gravity into acceleration; (+): in quadrature), each
+// added in quadrature to the configured first-keyframe prior, which stands
+// for the state's uncertainty before the gap (the window's own marginal
+// covariance is not formed).
+struct GapGrowth {
+  double position = 0.0;  // m
+  double velocity = 0.0;  // m/s
+  double attitude = 0.0;  // rad
+};
+
+GapGrowth gapGrowth(const EstimatorOptions& o, double T, double s_w, double s_f) {
+  const ImuNoise n = toSi(o.imu_noise);
+  const double g = gravityMagnitude(o.gravity);
+  const auto rss = [](double a, double b, double c) { return std::sqrt(a * a + b * b + c * c); };
+  GapGrowth d;
+  d.attitude = rss(o.priors.attitude_std_deg * kDegToRad, s_w * T, n.gyro_noise_density * std::sqrt(T));
+  d.velocity = rss(o.priors.velocity_std, s_f * T + g * s_w * T * T / 2.0, n.accel_noise_density * std::sqrt(T));
+  d.position = rss(o.priors.position_std, s_f * T * T / 2.0 + g * s_w * T * T * T / 6.0,
+                   n.accel_noise_density * std::sqrt(T * T * T / 3.0));
+  return d;
+}
+
 StaticInitOptions initOptions(const EstimatorOptions& o) {
   StaticInitOptions s = o.initialization;
   const ImuNoise noise = toSi(o.imu_noise);
@@ -173,40 +203,137 @@ struct Estimator::Impl {
   // ---------------------------------------------------------------- IMU
   void addImu(const ImuSample& raw) {
     const auto start = StageClock::now();
-    const ImuSample sample = acrossGap(raw);
-    imu_buffer.push(sample);  // throws ImuDataError on NaN / order / a gap beyond imu_max_bridged_gap
-    ++stats.imu_samples;
-    if (!initialized) {
-      addInitializationSample(sample);
+    if (isBeyondBridging(raw)) {
+      restartAcrossGap(raw);
     } else {
-      ins->addSample(sample);
-      emitRealtime();
+      const ImuSample sample = acrossGap(raw);
+      imu_buffer.push(sample);  // throws ImuDataError on NaN / order
+      ++stats.imu_samples;
+      if (!initialized) {
+        addInitializationSample(sample);
+      } else {
+        ins->addSample(sample);
+        emitRealtime();
+      }
     }
     processPendingFrames();
     trimImuBuffer();
     stats.time_total += secondsSince(start);
   }
 
-  // A step longer than imu_max_gap and up to imu_max_bridged_gap (longer
-  // ones are left to the buffer, which throws): reported; after the
-  // initialization bridged, the sample carrying the spread of the last
-  // second's rates as the std of the missing ones; before it the still
+  std::string gapText(const ImuSample& sample) const {
+    const double last = imu_buffer.backTime();
+    return "no IMU sample for " + fmt(sample.t - last) + " s after t=" + fmt(last, 6) + " s";
+  }
+
+  // A step longer than imu_max_gap and up to imu_max_bridged_gap: reported;
+  // after the initialization bridged, the sample carrying the spread of the
+  // last second's rates as the std of the missing ones; before it the still
   // detection starts again (a still period must have no hole).
   ImuSample acrossGap(const ImuSample& sample) {
     ImuSample s = sample;
     if (imu_buffer.empty() || !std::isfinite(sample.t)) return s;
-    const double last = imu_buffer.backTime(), gap = sample.t - last;
-    if (!(gap > options.imu_max_gap) || gap > options.imu_max_bridged_gap) return s;
-    const std::string what = "no IMU sample for " + fmt(gap) + " s after t=" + fmt(last, 6) + " s";
+    const double gap = sample.t - imu_buffer.backTime();
+    if (!(gap > options.imu_max_gap)) return s;
+    const std::string what = gapText(sample);
     if (!initialized) {
-      initializer = StaticInitializer(initOptions(options));
-      emit(EventKind::kImuGap, sample.t, what + ": the static initialization starts again");
+      restartInitialization(sample, what);
       return s;
     }
     rateSpread(imu_buffer.samples(), 1.0, &s.bridged_gyro_std, &s.bridged_accel_std);
     emit(EventKind::kImuGap, sample.t, what + ": bridged, the missing rates taken as the line between the samples"
          " with std " + fmt(s.bridged_gyro_std, 4) + " rad/s, " + fmt(s.bridged_accel_std, 3) + " m/s^2");
     return s;
+  }
+
+  void restartInitialization(const ImuSample& sample, const std::string& what) {
+    initializer = StaticInitializer(initOptions(options));
+    emit(EventKind::kImuGap, sample.t, what + ": the static initialization starts again");
+  }
+
+  // A finite step longer than imu_max_bridged_gap: too long for the line
+  // between the samples to stand for the motion inside a window.
+  bool isBeyondBridging(const ImuSample& sample) const {
+    return !imu_buffer.empty() && std::isfinite(sample.t) &&
+           sample.t - imu_buffer.backTime() > options.imu_max_bridged_gap;
+  }
+
+  // The window ends (its keyframes are emitted) and the estimator starts
+  // again at the sample after the gap: from the last state carried across
+  // the gap on the line between the samples, with the first-keyframe
+  // priors grown for the gap (gapGrowth). The biases and the calibration
+  // estimates carry over as the new start values, with their configured
+  // priors. The LiDAR frames inside the gap find no IMU data and are dropped.
+  // Before the initialization the still detection starts again instead.
+  void restartAcrossGap(const ImuSample& sample) {
+    ImuBuffer fresh(ImuStreamOptions{options.imu_max_bridged_gap});
+    fresh.push(sample);  // throws ImuDataError on NaN before anything changes
+    const std::string what = gapText(sample);
+    const double gap = sample.t - imu_buffer.backTime();
+    ++stats.imu_samples;
+    if (!initialized) {
+      imu_buffer = std::move(fresh);
+      restartInitialization(sample, what);
+      addInitializationSample(sample);
+      return;
+    }
+    float s_w = 0.0f, s_f = 0.0f;
+    rateSpread(imu_buffer.samples(), 1.0, &s_w, &s_f);
+    const GapGrowth grown = gapGrowth(options, gap, s_w, s_f);
+    const NavState carried = carriedAcross(sample, gap);
+    const int ended = endWindow();
+    imu_buffer = std::move(fresh);
+    window = SlidingWindow(restartOptions(grown));
+    ins = std::make_unique<InsMechanization>(insOptions(), carried, sample);
+    emit(EventKind::kReinitialized, sample.t,
+         what + " (beyond imu.max_bridged_gap " + fmt(options.imu_max_bridged_gap) + " s): the window of " +
+             std::to_string(ended) + " keyframes ended; restarted from the last state carried across the gap, " +
+             "priors grown to " + fmt(grown.position) + " m, " + fmt(grown.velocity) + " m/s, " +
+             fmt(grown.attitude / kDegToRad, 2) + " deg (rates' spread " + fmt(s_w, 4) + " rad/s, " + fmt(s_f, 3) +
+             " m/s^2)");
+    emitRealtime();
+  }
+
+  // The INS state at `sample` (gap seconds after the last one), integrated
+  // on the line between the two samples.
+  NavState carriedAcross(const ImuSample& sample, double gap) const {
+    InsOptions io = insOptions();
+    io.stream.max_gap = gap;
+    InsMechanization bridge(io, ins->state(), imu_buffer.samples().back());
+    bridge.addSample(sample);
+    return bridge.state();
+  }
+
+  // Emits the window's keyframes (as finish() does); returns how many it held.
+  int endWindow() {
+    for (const WindowKeyframe& k : window.keyframes()) {
+      const NavState s = k.state();
+      emitKeyframe(KeyframeEstimate{k.id, s.t, s.p_w_b, s.q_w_b.normalized(), s.v_w, s.bg, s.ba});
+    }
+    return window.size();
+  }
+
+  // The options of a window that starts after a gap: the calibration
+  // estimates as the guesses, the first-keyframe priors grown.
+  EstimatorOptions restartOptions(const GapGrowth& grown) const {
+    EstimatorOptions o = acceptingBridgedGaps(options);
+    const CalibrationEstimate c = window.calibration(0.0);
+    o.calibration.p_b_r = c.p_b_r;
+    o.calibration.q_b_r = c.q_b_r;
+    o.calibration.time_delay = c.time_delay;
+    o.priors.position_std = grown.position;
+    o.priors.velocity_std = grown.velocity;
+    o.priors.attitude_std_deg = grown.attitude / kDegToRad;
+    return o;
+  }
+
+  InsOptions insOptions() const {
+    InsOptions io;
+    io.gravity_w = gravityInWorld(options.gravity);
+    io.earth_rate_w = earthRateInWorld(options.earth_rotation);
+    io.stream.max_gap = options.imu_max_bridged_gap;
+    io.buffer_duration = options.imu_buffer_duration;
+    return io;
   }
 
   void addInitializationSample(const ImuSample& sample) {
@@ -227,12 +354,7 @@ struct Estimator::Impl {
   }
 
   void startIns(const StaticInitResult& r) {
-    InsOptions io;
-    io.gravity_w = gravityInWorld(options.gravity);
-    io.earth_rate_w = earthRateInWorld(options.earth_rotation);
-    io.stream.max_gap = options.imu_max_bridged_gap;
-    io.buffer_duration = options.imu_buffer_duration;
-    ins = std::make_unique<InsMechanization>(io, r.state, r.sample_at_state);
+    ins = std::make_unique<InsMechanization>(insOptions(), r.state, r.sample_at_state);
     initialized = true;
     init_time = r.state.t;
     const BiasStds stds = initialBiasStds(options);
@@ -477,10 +599,7 @@ struct Estimator::Impl {
   void finish() {
     const auto start = StageClock::now();
     processPendingFrames();
-    for (const WindowKeyframe& k : window.keyframes()) {
-      const NavState s = k.state();
-      emitKeyframe(KeyframeEstimate{k.id, s.t, s.p_w_b, s.q_w_b.normalized(), s.v_w, s.bg, s.ba});
-    }
+    endWindow();
     stats.time_total += secondsSince(start);
   }
 };

@@ -24,7 +24,9 @@
 //
 // Inputs:
 //   ImuSample: t in s (IMU clock, strictly increasing, gaps <= imu_max_gap;
-//     a gap up to imu_max_bridged_gap is bridged with a kImuGap event),
+//     a gap up to imu_max_bridged_gap is bridged with a kImuGap event, a
+//     longer one ends the window and restarts the estimator from the state
+//     carried across it with its uncertainty grown, a kReinitialized event),
 //     gyro in rad/s and specific force in m/s^2, in the IMU frame b (any
 //     right-handed axes). Convert units before (imu/imu_input.h toSiUnits).
 //   LidarFrame: timestamp = the frame's start time on the LiDAR clock, points
@@ -43,7 +45,7 @@
 //   - CalibrationEstimate after every window solve;
 //   - EstimatorEvent for initialization, dropped frames, degenerate or
 //     too-weak windows, rejected solves, t_d resets, bridged IMU gaps,
-//     LiDAR outages.
+//     restarts after longer IMU gaps, LiDAR outages.
 // Each output goes to its callback if one is set, otherwise into a queue that
 // the take*() methods empty. Callbacks run synchronously inside addImu /
 // addLidarFrame / finish, on the caller's thread.
@@ -51,8 +53,8 @@
 // Thread-safety: an Estimator is NOT thread-safe; call all methods from one
 // thread (or serialize them). Different Estimator objects are independent.
 // Ownership: the estimator copies every input; outputs are values.
-// Errors: bad IMU data (NaN, unordered, a gap beyond imu_max_bridged_gap)
-// throws ImuDataError; LiDAR frames out of order are dropped (above); points
+// Errors: bad IMU data (NaN, unordered or duplicated times) throws
+// ImuDataError (the estimator is then unchanged); LiDAR frames out of order are dropped (above); points
 // with a non-finite
 // coordinate or time offset are removed by the preprocessing and counted
 // (a frame left empty is dropped with a kFrameDropped event that gives the

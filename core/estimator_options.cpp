@@ -55,6 +55,8 @@ const char* toString(EventKind kind) {
       return "imu_gap";
     case EventKind::kLidarGap:
       return "lidar_gap";
+    case EventKind::kReinitialized:
+      return "reinitialized";
   }
   return "?";
 }

@@ -216,8 +216,9 @@ struct EstimatorOptions {
   double imu_max_gap = 0.05;           // s, a larger gap between IMU samples is bridged or an error
   // s, a gap between imu_max_gap and this is bridged (event imu_gap): the
   // INS and the preintegration integrate across it, with the covariance of
-  // the missing rates added (ImuSample::bridged_*_std); a longer gap throws
-  // ImuDataError. 0.5 s: a driver that drops samples for a moment, not a
+  // the missing rates added (ImuSample::bridged_*_std); a longer gap ends
+  // the window and restarts from the state carried across it, its priors
+  // grown for the gap (event reinitialized). 0.5 s: a driver that drops samples for a moment, not a
   // sensor that stopped; a dropped 0.5 s at 1 m/s^2 of unknown acceleration
   // is 12 cm, which the LiDAR factors still pull back.
   double imu_max_bridged_gap = 0.5;

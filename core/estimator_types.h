@@ -66,6 +66,8 @@ enum class EventKind {
   kTimeDelayReset,     // |t_d| beyond the reset threshold: t_d set to 0
   kImuGap,             // IMU samples missing for longer than imu_max_gap: bridged (or initialization restarted)
   kLidarGap,           // no LiDAR frame for longer than failure.max_lidar_gap: the INS alone carried the state
+  kReinitialized,      // IMU samples missing for longer than imu_max_bridged_gap: the window ended, the estimator
+                       // restarted from the last state carried across the gap with its uncertainty grown
 };
 const char* toString(EventKind kind);
 

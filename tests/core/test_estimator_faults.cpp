@@ -34,6 +34,8 @@
 #include <vector>
 
 #include "core/estimator.h"
+#include "imu/gravity.h"
+#include "imu/mechanization.h"
 #include "solver/lie.h"
 #include "tools/dataset/dataset.h"
 #include "tools/dataset/dataset_feed.h"
@@ -226,6 +228,97 @@ TEST_CASE("fault: an IMU gap of 0.3 s in motion is bridged, reported, and the ru
   CHECK(countEvents(r, EventKind::kSolveRejected) == 0);
 }
 
+// The error of carrying the true state at the last sample before a gap to
+// the first sample after it on the line between the two (what the
+// estimator does across a gap it cannot bridge), with the fault-free run's
+// biases at that time: the drift of the line model over the gap itself.
+struct LineDrift {
+  double position = 0.0;  // m
+  double velocity = 0.0;  // m/s
+  double attitude = 0.0;  // rad
+};
+
+LineDrift lineDriftAcross(const ImuSample& before, const ImuSample& after) {
+  const Run& base = baseline();
+  auto k = std::lower_bound(base.keyframes.begin(), base.keyframes.end(), before.t,
+                            [](const KeyframeEstimate& e, double t) { return e.t < t; });
+  REQUIRE(k != base.keyframes.begin());
+  --k;
+  NavState truth0;
+  truth0.t = before.t;
+  truth0.p_w_b = truthAt(before.t).p_w_b;
+  truth0.q_w_b = truthAt(before.t).q_w_b;
+  truth0.v_w = truthVelocityAt(before.t);
+  truth0.bg = k->bg;
+  truth0.ba = k->ba;
+  InsOptions io;
+  io.gravity_w = gravityInWorld(base.options.gravity);
+  io.stream.max_gap = after.t - before.t;
+  InsMechanization ins(io, truth0, before);
+  ins.addSample(after);
+  const NavState& s = ins.state();
+  return {(s.p_w_b - truthAt(after.t).p_w_b).norm(), (s.v_w - truthVelocityAt(after.t)).norm(),
+          so3Log(truthAt(after.t).q_w_b.conjugate() * s.q_w_b).norm()};
+}
+
+// The path length of the truth over [t0, t1] (m).
+double distanceTravelled(double t0, double t1) {
+  double d = 0.0;
+  const eval::Trajectory& gt = sequence().groundTruth();
+  for (std::size_t i = 1; i < gt.size(); ++i) {
+    if (gt[i - 1].t >= t0 && gt[i].t <= t1) d += (gt[i].p_w_b - gt[i - 1].p_w_b).norm();
+  }
+  return d;
+}
+
+TEST_CASE("fault: an IMU gap of 2 s in motion ends the window, the estimator restarts and stays in its bound",
+          "[core][faults][slow]") {
+  // Bound (unaligned position error over [t0, t0 + T + latency + settle]):
+  // at the gap's end the carried state is off by the line model's drift over
+  // the gap (LineDrift, from the truth) plus the fault-free run's errors at
+  // t0 carried over T (dv0 T + 1/2 g dtheta0 T^2 in position, dtheta0 in
+  // attitude). The new window has no map of the old one, so that position
+  // error stays; its velocity error dv (drift + dv0 + g dtheta0 T) runs on
+  // until the first solve of the new window (kSolveLatency); its attitude
+  // error turns the path travelled after the gap, at most dtheta d. Plus
+  // e_base, the fault-free run's largest error over the motion (header).
+  Feed feed = intactFeed();
+  constexpr double kGap = 2.0;
+  const auto in_gap = [](const ImuSample& s) { return s.t > kFaultStart && s.t < kFaultStart + kGap; };
+  feed.imu.erase(std::remove_if(feed.imu.begin(), feed.imu.end(), in_gap), feed.imu.end());
+  const auto after = std::find_if(feed.imu.begin(), feed.imu.end(), [](const ImuSample& s) { return s.t > kFaultStart; });
+  REQUIRE(after != feed.imu.begin());
+  REQUIRE(after != feed.imu.end());
+  const Run r = run(feed);
+  CHECK(countEvents(r, EventKind::kReinitialized) == 1);
+  CHECK(countEvents(r, EventKind::kImuGap) == 0);
+  checkNoNaN(r);
+
+  const double T = after->t - (after - 1)->t;
+  const LineDrift drift = lineDriftAcross(*(after - 1), *after);
+  const Run& base = baseline();
+  const auto at = std::lower_bound(base.realtime.begin(), base.realtime.end(), (after - 1)->t,
+                                   [](const RealtimePose& p, double t) { return p.t < t; });
+  REQUIRE(at != base.realtime.end());
+  const double g = base.options.gravity.magnitude;
+  const double dv0 = (at->v_w - truthVelocityAt(at->t)).norm();
+  const double dtheta0 = so3Log(truthAt(at->t).q_w_b.conjugate() * at->q_w_b).norm();
+  const double e_gap = drift.position + dv0 * T + 0.5 * g * dtheta0 * T * T;
+  const double dv = drift.velocity + dv0 + g * dtheta0 * T;
+  const double dtheta = drift.attitude + dtheta0;
+  const double t1 = after->t + kSolveLatency + kSettle;
+  const double e_base = maxPositionError(base, kMotionStart, kMotionEnd);
+  const double bound = e_base + e_gap + dv * kSolveLatency + dtheta * distanceTravelled(after->t, t1);
+  WARN("line drift over the gap: " << drift.position << " m, " << drift.velocity << " m/s, " << drift.attitude
+                                   << " rad; dv0 " << dv0 << " m/s, dtheta0 " << dtheta0 << " rad");
+  REQUIRE(!r.realtime.empty());
+  CHECK(r.realtime.back().t > kDuration - 0.5);
+  const double e = maxPositionError(r, kFaultStart, t1);
+  CHECK(e <= bound);
+  WARN("largest position error in [" << kFaultStart << ", " << t1 << "] s: " << e << " m; bound " << bound
+                                     << " m; fault-free, over the motion " << e_base << " m");
+}
+
 TEST_CASE("fault: a 3 s LiDAR outage runs on the IMU, is reported, and the LiDAR takes over again",
           "[core][faults][slow]") {
   Feed feed = intactFeed();
@@ -291,16 +384,33 @@ TEST_CASE("fault: a second of garbage points (NaN, far outliers, all at one spot
   checkRecovered(r, errorBound(1.0, 3.0 * accelBiasPriorStd()));
 }
 
-TEST_CASE("fault: the library keeps throwing on unordered, NaN and too long IMU gaps", "[core][faults][slow]") {
+TEST_CASE("fault: the library keeps throwing on unordered and NaN IMU samples", "[core][faults][slow]") {
   Feed feed = intactFeed();
-  Feed gap = feed;
-  gap.imu.erase(std::remove_if(gap.imu.begin(), gap.imu.end(),
-                               [](const ImuSample& s) { return s.t > kFaultStart && s.t < kFaultStart + 0.6; }),
-                gap.imu.end());
-  CHECK_THROWS_AS(run(gap), ImuDataError);  // beyond imu_max_bridged_gap (0.5 s)
   Feed nan = feed;
   nan.imu[nan.imu.size() / 2].gyro.x() = std::nan("");
   CHECK_THROWS_AS(run(nan), ImuDataError);
+  Feed unordered = feed;
+  std::swap(unordered.imu[unordered.imu.size() / 2], unordered.imu[unordered.imu.size() / 2 + 1]);
+  CHECK_THROWS_AS(run(unordered), ImuDataError);
+}
+
+TEST_CASE("fault: a NaN sample after a gap beyond bridging throws and leaves the estimator as it was",
+          "[core][faults]") {
+  EstimatorOptions o;
+  Estimator e(o);
+  ImuSample s;
+  s.accel = Eigen::Vector3d(0.0, 0.0, o.gravity.magnitude);
+  for (int k = 0; k < 10; ++k, s.t += 0.005) e.addImu(s);
+  ImuSample bad = s;
+  bad.t += 1.0;
+  bad.gyro.x() = std::nan("");
+  CHECK_THROWS_AS(e.addImu(bad), ImuDataError);
+  e.addImu(s);  // one period after the last good sample: no gap, if nothing changed
+  for (const EstimatorEvent& ev : e.takeEvents()) {
+    CHECK(ev.kind != EventKind::kImuGap);
+    CHECK(ev.kind != EventKind::kReinitialized);
+  }
+  CHECK(e.statistics().imu_samples == 11);
 }
 
 }  // namespace balins
