@@ -123,6 +123,36 @@ TEST_CASE("dataset: directory round trip", "[dataset]") {
   CHECK(ds.notes().empty());
 }
 
+// Rewrites dir/imu.csv without the samples whose 0-based index `drop` says.
+template <class Drop>
+void dropImuSamples(const std::string& dir, Drop drop) {
+  std::ifstream in(dir + "/imu.csv");
+  std::string line, kept;
+  std::getline(in, line);
+  kept = line + "\n";
+  for (int k = 0; std::getline(in, line); ++k) {
+    if (!drop(k)) kept += line + "\n";
+  }
+  writeText(dir + "/imu.csv", kept);
+}
+
+TEST_CASE("dataset: an IMU gap reaches the estimator, with a warning naming the file and line", "[dataset]") {
+  const std::string dir = writeSmallDataset("ds_imu_gap");
+  dropImuSamples(dir, [](int k) { return k >= 100 && k < 200; });  // 0.5 s at 200 Hz
+  const Dataset ds = Dataset::open(dir);
+  CHECK(ds.imu().size() == 300);
+  REQUIRE(ds.warnings().size() == 1);
+  // Header on line 1, samples 0..99 on lines 2..101, sample 200 on line 102.
+  CHECK_THAT(ds.warnings()[0], Contains("imu.csv:102") && Contains("no IMU sample for 0.50") && Contains("estimator"));
+  CHECK(Dataset::open(dir, DatasetReadOptions{0.6}).warnings().empty());
+
+  const std::string many = writeSmallDataset("ds_imu_gaps");
+  dropImuSamples(many, [](int k) { return k % 20 != 0; });  // 19 gaps of 0.1 s
+  const Dataset ds2 = Dataset::open(many);
+  REQUIRE(ds2.warnings().size() == 11);  // ten listed, then their count
+  CHECK_THAT(ds2.warnings().back(), Contains("19 IMU gaps"));
+}
+
 TEST_CASE("dataset: datasheet turn-on figures and the true IMU errors round trip", "[dataset]") {
   const std::string dir = writeSmallDataset("ds_imu_errors");
   const Dataset ds = Dataset::open(dir);
@@ -223,8 +253,15 @@ TEST_CASE("dataset: reader rejects bad input naming file and line", "[dataset]")
     CHECK_THROWS_WITH(readImuCsv(imu, &unit), Contains("imu.csv:4") && Contains("not after"));
     writeText(imu, header + "0,0,0,0,0,0,9.8\n0,0,0,0,0,0,9.8\n");
     CHECK_THROWS_WITH(readImuCsv(imu, &unit), Contains("imu.csv:3") && Contains("not after"));
-    writeText(imu, header + "0,0,0,0,0,0,9.8\n0.5,0,0,0,0,0,9.8\n");
-    CHECK_THROWS_WITH(readImuCsv(imu, &unit, 0.05), Contains("imu.csv:3") && Contains("gap"));
+  }
+  SECTION("a gap is no error: it is listed with its line") {
+    writeText(imu, header + "0,0,0,0,0,0,9.8\n0.5,0,0,0,0,0,9.8\n0.505,0,0,0,0,0,9.8\n");
+    std::vector<ImuGap> gaps;
+    CHECK(readImuCsv(imu, &unit, 0.05, &gaps).size() == 3);
+    REQUIRE(gaps.size() == 1);
+    CHECK(gaps[0].line == 3);
+    CHECK(gaps[0].t == 0.5);
+    CHECK(gaps[0].duration == 0.5);
   }
   SECTION("wrong header, empty file, unit mismatch with sensors.yaml") {
     writeText(imu, "t,gx,gy,gz,ax,ay,az\n0,0,0,0,0,0,9.8\n");

@@ -275,6 +275,7 @@ int runRun(int argc, char** argv) {
                  options.window_size, args.out.c_str());
     if (has_dataset) {
       for (const std::string& n : ds.notes()) std::fprintf(stderr, "  %s\n", n.c_str());
+      for (const std::string& w : ds.warnings()) std::fprintf(stderr, "  WARNING %s\n", w.c_str());
     }
     for (const std::string& w : warnings) std::fprintf(stderr, "  WARNING %s\n", w.c_str());
   }

@@ -1,5 +1,6 @@
 #include "tools/dataset/dataset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,31 @@ namespace balins::dataset {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// One line per gap, the first kListedGaps of them, then their count: a
+// driver that drops samples all the time would otherwise fill the screen.
+constexpr std::size_t kListedGaps = 10;
+
+std::vector<std::string> gapWarnings(const std::string& path, const std::vector<ImuGap>& gaps, double limit) {
+  std::vector<std::string> out;
+  double longest = 0.0;
+  for (const ImuGap& g : gaps) {
+    longest = std::max(longest, g.duration);
+    if (out.size() == kListedGaps) continue;
+    out.push_back(path + ":" + std::to_string(g.line) + ": no IMU sample for " + formatDouble(g.duration) +
+                  " s before t=" + formatDouble(g.t) + " s (more than " + formatDouble(limit) +
+                  " s); passed on to the estimator, which bridges or restarts across it");
+  }
+  if (gaps.size() > kListedGaps) {
+    out.push_back(path + ": " + std::to_string(gaps.size()) + " IMU gaps longer than " + formatDouble(limit) +
+                  " s in all, the longest " + formatDouble(longest) + " s");
+  }
+  return out;
+}
+
+}  // namespace
+
 Dataset Dataset::open(const std::string& dir, const DatasetReadOptions& options) {
   Dataset ds;
   ds.dir_ = dir;
@@ -18,8 +44,10 @@ Dataset Dataset::open(const std::string& dir, const DatasetReadOptions& options)
   ds.sensors_ = readSensorsYaml((fs::path(dir) / "sensors.yaml").string());
   const std::string imu_path = (fs::path(dir) / "imu.csv").string();
   std::string unit;
-  const double max_gap = options.max_imu_gap > 0.0 ? options.max_imu_gap : 10.0 / ds.sensors_.imu_rate;
-  ds.imu_ = readImuCsv(imu_path, &unit, max_gap);
+  const double gap_limit = options.imu_gap_warning > 0.0 ? options.imu_gap_warning : 10.0 / ds.sensors_.imu_rate;
+  std::vector<ImuGap> gaps;
+  ds.imu_ = readImuCsv(imu_path, &unit, gap_limit, &gaps);
+  ds.warnings_ = gapWarnings(imu_path, gaps, gap_limit);
   if (unit != ds.sensors_.accel_unit) {
     throw DatasetError(imu_path + ":1: header says accel unit '" + unit + "' but sensors.yaml says '" +
                        ds.sensors_.accel_unit + "'");

@@ -9,6 +9,7 @@
 //   ds.groundTruth()        TUM poses (eval::StampedPose) if groundtruth.txt exists
 //   ds.hasTruth(), ds.truth()  truth.yaml of simulated data (true extrinsic, t_d, ...)
 //   ds.notes()              what the reader converted ("IMU acceleration read in g, scaled by 9.80665")
+//   ds.warnings()           IMU gaps longer than 10 sample periods (passed on to the estimator)
 // Every problem is a DatasetError naming the file and line / record.
 //
 // Writer (streaming: frames go to disk as they are added):
@@ -26,7 +27,9 @@
 namespace balins::dataset {
 
 struct DatasetReadOptions {
-  double max_imu_gap = 0.0;  // s; a larger gap between IMU samples is an error (<= 0: 10 nominal periods)
+  // s; a larger gap between IMU samples gives a warning (<= 0: 10 nominal
+  // periods). It is no error: the estimator bridges or restarts across it.
+  double imu_gap_warning = 0.0;
 };
 
 class Dataset {
@@ -46,6 +49,8 @@ class Dataset {
   bool hasTruth() const { return has_truth_; }
   const DatasetTruth& truth() const { return truth_; }
   const std::vector<std::string>& notes() const { return notes_; }
+  // What the user must know about the data: IMU gaps ("imu.csv:LINE: ...").
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   std::string dir_;
@@ -56,6 +61,7 @@ class Dataset {
   bool has_truth_ = false;
   DatasetTruth truth_;
   std::vector<std::string> notes_;
+  std::vector<std::string> warnings_;
 };
 
 class DatasetWriter {

@@ -137,7 +137,8 @@ void writeImuCsv(const std::string& path, const std::vector<ImuSample>& samples,
   closeOut(out, path);
 }
 
-std::vector<ImuSample> readImuCsv(const std::string& path, std::string* accel_unit, double max_gap) {
+std::vector<ImuSample> readImuCsv(const std::string& path, std::string* accel_unit, double gap_limit,
+                                  std::vector<ImuGap>* gaps) {
   const auto lines = readLines(path, "the IMU file");
   if (lines.empty()) fail(path, 0, "empty file (expected a header line and samples)");
   if (lines[0] == imuCsvHeader("m/s^2")) {
@@ -170,9 +171,7 @@ std::vector<ImuSample> readImuCsv(const std::string& path, std::string* accel_un
         fail(path, ln, "timestamp " + formatDouble(s.t) + " is not after the previous one (" +
                            formatDouble(samples.back().t) + ")");
       }
-      if (max_gap > 0.0 && dt > max_gap) {
-        fail(path, ln, "gap of " + formatDouble(dt) + " s before this sample (limit " + formatDouble(max_gap) + " s)");
-      }
+      if (gaps && gap_limit > 0.0 && dt > gap_limit) gaps->push_back({ln, s.t, dt});
     }
     samples.push_back(s);
   }

@@ -23,11 +23,20 @@ class DatasetError : public std::runtime_error {
 // Header of imu.csv for the given accel unit ("m/s^2" or "g").
 std::string imuCsvHeader(const std::string& accel_unit);
 void writeImuCsv(const std::string& path, const std::vector<ImuSample>& samples, const std::string& accel_unit);
+// A step between two IMU samples longer than readImuCsv's gap_limit.
+struct ImuGap {
+  std::size_t line = 0;  // 1-based line of the sample after the gap
+  double t = 0.0;        // s, that sample's time
+  double duration = 0.0; // s, the step from the previous sample
+};
 // Reads the raw columns. *accel_unit receives the unit named by the header.
 // Rejects: missing file, unknown header, a line that is not 7 numbers,
-// NaN/inf, a timestamp not strictly after the previous one, a gap longer
-// than max_gap (s; <= 0 disables), an empty file.
-std::vector<ImuSample> readImuCsv(const std::string& path, std::string* accel_unit, double max_gap = 0.0);
+// NaN/inf, a timestamp not strictly after the previous one, an empty file.
+// A gap is no error (a driver that dropped samples; the estimator bridges
+// or restarts across it): each step longer than gap_limit (s; <= 0: none)
+// is appended to *gaps when gaps is given.
+std::vector<ImuSample> readImuCsv(const std::string& path, std::string* accel_unit, double gap_limit = 0.0,
+                                  std::vector<ImuGap>* gaps = nullptr);
 
 // ---- lidar/NNNNNN.ply
 void writePlyFrame(const std::string& path, const LidarFrame& frame, int frame_index);
