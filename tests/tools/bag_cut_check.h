@@ -2,8 +2,10 @@
 // and checking what the reader returns (tests/tools/test_bag_cut*.cpp). The
 // expected messages come from a walk of the intact file written here,
 // independent of the reader: for uncompressed bags every message and its
-// record's end; for compressed ones the chunks' extents and the reader's own
-// messages of the intact bag.
+// record's end; for lz4 every message and the compressed length its decoding
+// needs (the frame's sequences walked here); for bz2 the chunks' extents and
+// the reader's own messages of the intact bag (a bz2 block is not byte
+// aligned and decodes only whole, so the walk gives bounds there).
 #pragma once
 
 #include <catch2/catch.hpp>
@@ -19,6 +21,7 @@
 
 #include "tests/tools/test_bag_files.h"
 #include "tools/bag/bag_reader.h"
+#include "tools/bag/chunk_decompress.h"
 
 namespace balins::bag::test {
 
@@ -71,12 +74,101 @@ struct Message {
   bool operator==(const Message& o) const { return topic == o.topic && time_ns == o.time_ns && data == o.data; }
 };
 
-// Record boundaries and messages of a bag, walked independently of the reader.
+// ---- lz4 chunks: which file length a decoded byte needs
+// The pieces of an LZ4 frame (lz4_Frame_format.md, lz4_Block_format.md),
+// walked over the intact frame: a literal run gives one output byte per
+// input byte present; a match (its offset and length bytes) gives all its
+// output once whole. A stored block is one literal run.
+struct Lz4Piece {
+  std::uint64_t in_begin = 0, in_end = 0;  // frame offsets of its bytes (literals: the bytes copied)
+  std::uint64_t out_begin = 0, out_size = 0;
+  bool literal = false;
+};
+
+inline std::uint64_t lz4Length(const std::uint8_t* d, std::uint64_t* at, std::uint64_t base) {
+  std::uint64_t n = base;
+  if (base == 15) {
+    for (std::uint8_t b = 255; b == 255; n += b) b = d[(*at)++];
+  }
+  return n;
+}
+
+inline std::vector<Lz4Piece> lz4Pieces(const std::uint8_t* d, std::uint64_t size) {
+  std::vector<Lz4Piece> pieces;
+  const std::uint8_t flg = d[4];
+  std::uint64_t at = 7 + ((flg & 0x08) ? 8 : 0) + ((flg & 0x01) ? 4 : 0), out = 0;
+  for (;;) {
+    REQUIRE(at + 4 <= size);
+    std::uint32_t word;
+    std::memcpy(&word, d + at, 4);
+    if (word == 0) break;
+    const std::uint64_t block_end = at + 4 + (word & 0x7fffffffu);
+    at += 4;
+    if (word & 0x80000000u) {
+      pieces.push_back({at, block_end, out, block_end - at, true});
+      out += block_end - at;
+    }
+    while (at < block_end && !(word & 0x80000000u)) {
+      const std::uint8_t token = d[at++];
+      const std::uint64_t literals = lz4Length(d, &at, token >> 4);
+      pieces.push_back({at, at + literals, out, literals, true});
+      at += literals;
+      out += literals;
+      if (at == block_end) break;  // the last sequence has no match
+      const std::uint64_t match_begin = at;
+      at += 2;
+      const std::uint64_t match = lz4Length(d, &at, token & 15) + 4;
+      pieces.push_back({match_begin, at, out, match, false});
+      out += match;
+    }
+    at = block_end + ((flg & 0x10) ? 4 : 0);
+  }
+  return pieces;
+}
+
+// The frame length whose decoding holds the first n output bytes.
+inline std::uint64_t lz4InputFor(const std::vector<Lz4Piece>& pieces, std::uint64_t n) {
+  for (const Lz4Piece& p : pieces) {
+    if (p.out_size == 0 || p.out_begin + p.out_size < n) continue;
+    return p.literal ? p.in_begin + (n - p.out_begin) : p.in_end;
+  }
+  FAIL("output offset " << n << " beyond the frame");
+  return 0;
+}
+
+// Record boundaries and messages of a bag, walked independently of the
+// reader (lz4 chunks decoded whole with the reader's decompressChunk, which
+// the intact-bag tests check).
 struct Layout {
   std::vector<std::uint64_t> boundaries;  // every record end, file offsets (inside uncompressed chunks too)
   std::vector<std::pair<std::uint64_t, std::uint64_t>> chunks;  // [begin, end) of each chunk record
-  std::vector<Message> messages;  // uncompressed chunks only, file order
+  // Uncompressed and lz4 chunks, file order; end: the file length from
+  // which the reader can have the message (its record's end, or in an lz4
+  // chunk the compressed bytes its decoding needs).
+  std::vector<Message> messages;
 };
+
+// The records of a chunk's decoded data; end_of(offset in the data) is the
+// file length a record ending there needs.
+template <class EndOf>
+void walkChunkRecords(const std::vector<std::uint8_t>& data, std::map<std::uint32_t, std::string>& topics,
+                      EndOf end_of, Layout& l) {
+  for (std::uint64_t p = 0; p < data.size();) {
+    const Record inner = recordAt(data, p);
+    if (inner.op() == 0x07) topics[fieldU32(inner, "conn")] = inner.fields.at("topic");
+    if (inner.op() == 0x02) {
+      Message m;
+      m.topic = topics.at(fieldU32(inner, "conn"));
+      std::uint32_t t[2];
+      std::memcpy(t, inner.fields.at("time").data(), 8);
+      m.time_ns = t[0] * 1000000000ull + t[1];
+      m.data.assign(data.begin() + static_cast<std::ptrdiff_t>(inner.data_at), data.begin() + static_cast<std::ptrdiff_t>(inner.end));
+      m.end = end_of(inner.end);
+      l.messages.push_back(m);
+    }
+    p = inner.end;
+  }
+}
 
 Layout walk(const std::vector<std::uint8_t>& b) {
   Layout l;
@@ -85,23 +177,20 @@ Layout walk(const std::vector<std::uint8_t>& b) {
     const Record r = recordAt(b, at);
     if (r.op() == 0x05) {
       l.chunks.emplace_back(r.begin, r.end);
-      if (r.fields.at("compression") == "none") {
-        for (std::uint64_t p = r.data_at; p < r.end;) {
-          const Record inner = recordAt(b, p);
-          if (inner.op() == 0x07) topics[fieldU32(inner, "conn")] = inner.fields.at("topic");
-          if (inner.op() == 0x02) {
-            Message m;
-            m.topic = topics.at(fieldU32(inner, "conn"));
-            std::uint32_t t[2];
-            std::memcpy(t, inner.fields.at("time").data(), 8);
-            m.time_ns = t[0] * 1000000000ull + t[1];
-            m.data.assign(b.begin() + static_cast<std::ptrdiff_t>(inner.data_at), b.begin() + static_cast<std::ptrdiff_t>(inner.end));
-            m.end = inner.end;
-            l.messages.push_back(m);
-          }
-          l.boundaries.push_back(inner.end);
-          p = inner.end;
-        }
+      const std::string compression = r.fields.at("compression");
+      if (compression == "none") {
+        const std::vector<std::uint8_t> data(b.begin() + static_cast<std::ptrdiff_t>(r.data_at), b.begin() + static_cast<std::ptrdiff_t>(r.end));
+        walkChunkRecords(data, topics, [&](std::uint64_t e) {
+          l.boundaries.push_back(r.data_at + e);
+          return r.data_at + e;
+        }, l);
+      } else if (compression == "lz4") {
+        ByteBuffer decoded;
+        const std::size_t size = fieldU32(r, "size");
+        decompressChunk(ChunkCompression::kLz4, &b[r.data_at], r.data_length, decoded, size, "test");
+        const std::vector<Lz4Piece> pieces = lz4Pieces(&b[r.data_at], r.data_length);
+        walkChunkRecords(std::vector<std::uint8_t>(decoded.data.get(), decoded.data.get() + size), topics,
+                         [&](std::uint64_t e) { return r.data_at + lz4InputFor(pieces, e); }, l);
       }
     }
     l.boundaries.push_back(r.end);
@@ -249,6 +338,25 @@ void checkCompressedCuts(const std::string& source, std::size_t random_cuts, std
       ++j;
     }
   });
+}
+
+// lz4 bag: cut at every chunk's end, at each message's needed length and one
+// byte short of it, and at random offsets: exactly the messages whose
+// decoding the bytes before the cut hold (Layout::messages' end).
+void checkLz4Cuts(const std::string& source, std::size_t random_cuts, std::uint64_t seed) {
+  const std::vector<std::uint8_t> bytes = readFileBytes(source);
+  const Layout layout = walk(bytes);
+  REQUIRE(!layout.messages.empty());
+  checkReads(source, expectedBefore(layout, bytes.size()));
+  std::vector<std::uint64_t> cuts = randomInside(bytes, random_cuts, seed);
+  for (const auto& chunk : layout.chunks) cuts.push_back(chunk.second);
+  for (std::size_t i = 0; i < layout.messages.size(); i += 7) {
+    cuts.push_back(layout.messages[i].end);
+    cuts.push_back(layout.messages[i].end - 1);
+  }
+  const std::string path = kCutTmp + source.substr(source.find_last_of('/') + 1);
+  INFO(source);
+  forEachCut(bytes, cuts, path, [&](std::uint64_t cut) { checkReads(path, expectedBefore(layout, cut)); });
 }
 
 }  // namespace balins::bag::test

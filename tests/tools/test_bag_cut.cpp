@@ -33,10 +33,13 @@ TEST_CASE("Cut bag: python3-rosbag bags of every decoder type, uncompressed, eve
   checkUncompressedCuts(bag, randomInside(readFileBytes(bag), 200, 12));
 }
 
-TEST_CASE("Cut bag: compressed chunks (lz4, bz2) keep the chunks before the cut", "[bag][cut]") {
-  checkCompressedCuts(writtenBagDir() + "/written_lz4.bag", 100, 13);
+TEST_CASE("Cut bag: bz2 chunks keep the chunks before the cut", "[bag][cut]") {
   checkCompressedCuts(writtenBagDir() + "/written_bz2.bag", 50, 14);
-  checkCompressedCuts(kRealBagDir + "cruise_example-lz4.bag", 10, 15);
+}
+
+TEST_CASE("Cut bag: lz4 chunks give exactly the messages whose bytes decode before the cut", "[bag][cut]") {
+  checkLz4Cuts(writtenBagDir() + "/written_lz4.bag", 100, 13);
+  checkLz4Cuts(kRealBagDir + "cruise_example-lz4.bag", 100, 15);
 }
 
 TEST_CASE("Cut bag: bag info names the case; an intact bag reads its index", "[bag][cut]") {

@@ -127,7 +127,9 @@ class ChunkWalk {
     summary.uncompressed_size = static_cast<std::uint32_t>(complete);
     entry.data_position = data_at;
     entry.walked = true;
-    entry.cut = entry.compression != ChunkCompression::kNone && complete != announced;
+    // A frame cut only in its end mark or checksum decodes whole, yet fails
+    // the whole-frame decoder: open chunks are always read as prefixes.
+    entry.cut = entry.compression != ChunkCompression::kNone && (open || complete != announced);
     summarize(entry, summary);
     if (open) {
       index_.recovery.reason += "; the chunk at byte " + std::to_string(position) + " is cut: its messages are read"

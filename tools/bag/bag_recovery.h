@@ -9,7 +9,8 @@
 // whose data passes the end of the file, or that rosbag left open (data
 // length and size 0: the recorder rewrites them when it closes the chunk),
 // holds the rest of the file; its messages are used up to the last complete
-// record (for bz2 / lz4: of the part that decodes, whole blocks only).
+// record (of the part that decodes: bz2's whole blocks; lz4's whole blocks
+// and the sequences present of the cut one, chunk_decompress.h).
 // Internal to tools/bag.
 #pragma once
 

@@ -189,7 +189,12 @@ std::size_t bz2Prefix(const std::uint8_t* src, std::size_t src_size, ByteBuffer&
   }
 }
 
-std::size_t lz4Prefix(const std::uint8_t* src, std::size_t src_size, ByteBuffer& out, std::size_t max_size) {
+// What liblz4's frame decoder makes of the whole blocks in src[0, src_size):
+// the bytes produced (growing out up to max_size); *complete: every byte was
+// taken and decoded, with room to spare (the output is the whole blocks').
+std::size_t lz4WholeBlocks(const std::uint8_t* src, std::size_t src_size, ByteBuffer& out, std::size_t max_size,
+                           bool* complete) {
+  *complete = false;
   LZ4F_dctx* raw = nullptr;
   if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) return 0;
   std::unique_ptr<LZ4F_dctx, Lz4ContextDeleter> ctx(raw);
@@ -209,9 +214,120 @@ std::size_t lz4Prefix(const std::uint8_t* src, std::size_t src_size, ByteBuffer&
     if (produced == out.capacity) {
       if (!grow(out, produced, max_size)) return produced;
     } else if (in_n == 0 && out_n == 0) {
+      *complete = in_pos == src_size;
       return produced;  // out of input
     }
   }
+}
+
+// The LZ4 frame format (lz4_Frame_format.md): magic 0x184D2204, FLG, BD,
+// [content size 8], [dictionary id 4], header checksum 1; then blocks, each
+// a 4-byte size (high bit: stored uncompressed), its data and [a block
+// checksum 4], until a zero size. Where a frame cut at src_size stops
+// holding whole blocks, and what it holds of the next one.
+struct Lz4FrameCut {
+  std::size_t whole_end = 0;   // header and whole blocks: src[0, whole_end)
+  std::size_t cut_begin = 0;   // the cut block's data present: src[cut_begin, cut_begin + cut_size)
+  std::size_t cut_size = 0;
+  bool cut_stored = false;     // the cut block is stored uncompressed
+  bool independent = false;    // blocks do not refer to earlier blocks' output
+  std::size_t block_max = 0;   // largest decoded block (BD)
+};
+
+std::uint32_t le32(const std::uint8_t* p) {
+  return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
+}
+
+bool lz4FrameCut(const std::uint8_t* src, std::size_t n, Lz4FrameCut* cut) {
+  if (n < 7 || le32(src) != 0x184D2204u || (src[4] >> 6) != 1) return false;
+  const std::uint8_t flg = src[4];
+  const int bd = (src[5] >> 4) & 7;
+  if (bd < 4) return false;
+  cut->independent = (flg & 0x20) != 0;
+  cut->block_max = std::size_t(1) << (8 + 2 * bd);  // 4: 64 KB ... 7: 4 MB
+  const std::size_t block_checksum = (flg & 0x10) ? 4 : 0;
+  std::size_t at = 6 + ((flg & 0x08) ? 8 : 0) + ((flg & 0x01) ? 4 : 0) + 1;
+  for (cut->whole_end = std::min(at, n); at + 4 <= n; cut->whole_end = at) {
+    const std::uint32_t word = le32(src + at);
+    const std::size_t size = word & 0x7fffffffu;
+    if (word == 0) {  // end mark: the frame is whole up to its checksum
+      cut->whole_end = n;
+      return true;
+    }
+    if (size > cut->block_max) return true;  // corrupt: stop before it
+    if (at + 4 + size + block_checksum > n) {
+      cut->cut_begin = at + 4;
+      cut->cut_size = std::min(size, n - cut->cut_begin);
+      cut->cut_stored = (word & 0x80000000u) != 0;
+      return true;
+    }
+    at += 4 + size + block_checksum;
+  }
+  return true;
+}
+
+// Decodes the LZ4 block sequences (lz4_Block_format.md) whose bytes src[0, n)
+// holds, appending to out[produced, capacity): each sequence is a token
+// (literal length, match length - 4, 15 meaning that 255-continued bytes
+// follow), its literals, a 2-byte little-endian offset back into the output
+// and the match. Every byte produced is the block's own: literals are
+// copied as far as they are present, a match only when its offset and
+// length are whole. `window_begin` is where the output a match may refer to
+// starts (the block's start for independent blocks). Stops at the first
+// impossible offset (corrupt data). Returns the new end of the output.
+std::size_t lz4BlockPrefix(const std::uint8_t* src, std::size_t n, std::uint8_t* out, std::size_t produced,
+                           std::size_t capacity, std::size_t window_begin) {
+  std::size_t ip = 0, op = produced;
+  const auto addLength = [&](std::size_t* length) {
+    for (;;) {
+      if (ip >= n) return false;
+      const std::uint8_t b = src[ip++];
+      *length += b;
+      if (b != 255) return true;
+    }
+  };
+  while (ip < n && op < capacity) {
+    const std::uint8_t token = src[ip++];
+    std::size_t literals = token >> 4;
+    if (literals == 15 && !addLength(&literals)) return op;
+    const std::size_t copied = std::min({literals, n - ip, capacity - op});
+    std::memcpy(out + op, src + ip, copied);
+    op += copied;
+    ip += copied;
+    if (copied < literals || ip + 2 > n) return op;
+    const std::size_t offset = std::size_t(src[ip]) | std::size_t(src[ip + 1]) << 8;
+    ip += 2;
+    if (offset == 0 || offset > op - window_begin) return op;
+    std::size_t match = token & 15;
+    if (match == 15 && !addLength(&match)) return op;
+    match = std::min(match + 4, capacity - op);
+    for (std::size_t i = 0; i < match; ++i) out[op + i] = out[op + i - offset];  // may overlap itself
+    op += match;
+  }
+  return op;
+}
+
+// A cut frame: liblz4 decodes the whole blocks, then the present part of
+// the cut one is decoded here (liblz4's frame decoder waits for a whole
+// block, and its partial block decoder stops short of, or fails on, a block
+// cut inside a sequence). rosbag's chunks (768 KB by default) usually fit one
+// block, so without this a cut lz4 chunk would give nothing. The cut
+// block's checksum is not there to be verified.
+std::size_t lz4Prefix(const std::uint8_t* src, std::size_t src_size, ByteBuffer& out, std::size_t max_size) {
+  Lz4FrameCut cut;
+  if (!lz4FrameCut(src, src_size, &cut)) return 0;
+  bool complete = false;
+  std::size_t produced = lz4WholeBlocks(src, cut.whole_end, out, max_size, &complete);
+  if (!complete || cut.cut_size == 0) return produced;
+  const std::size_t capacity = std::min(max_size, produced + cut.block_max);
+  out.reserve(capacity, produced);
+  if (cut.cut_stored) {
+    const std::size_t n = std::min(cut.cut_size, capacity - produced);
+    std::memcpy(out.data.get() + produced, src + cut.cut_begin, n);
+    return produced + n;
+  }
+  return lz4BlockPrefix(src + cut.cut_begin, cut.cut_size, out.data.get(), produced, capacity,
+                        cut.independent ? produced : 0);
 }
 
 }  // namespace

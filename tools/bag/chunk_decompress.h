@@ -37,8 +37,10 @@ void decompressChunk(ChunkCompression compression, const std::uint8_t* src, std:
 // Decodes as much of a compressed chunk as its bytes give, for a chunk cut
 // by the end of a recording: stops, without an error, where the data ends or
 // stops decoding, or at max_size bytes of output. Returns the bytes
-// produced into out. bz2 and lz4 emit whole blocks only, so the part of a
-// cut block is lost.
+// produced into out. bz2 emits whole blocks only, so the part of a cut
+// bz2 block is lost; of a cut lz4 block the sequences present are decoded
+// (chunk_decompress.cpp, lz4BlockPrefix), so the output ends at most a
+// match short of the cut.
 std::size_t decompressChunkPrefix(ChunkCompression compression, const std::uint8_t* src, std::size_t src_size,
                                   ByteBuffer& out, std::size_t max_size);
 
