@@ -7,6 +7,7 @@ if(TARGET balins_eval)
       test_eval_tum.cpp
       test_eval_alignment.cpp
       test_eval_metrics.cpp
+      test_eval_streamed.cpp
       test_eval_plots.cpp
       test_eval_json.cpp
       test_eval_result_folder.cpp

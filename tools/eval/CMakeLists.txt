@@ -9,6 +9,7 @@ add_library(balins_eval
   metrics_report.cpp
   result_folder.cpp
   svg_writer.cpp
+  streamed_evaluation.cpp
   trajectory_metrics.cpp
   trajectory_plots.cpp
   tum_trajectory.cpp

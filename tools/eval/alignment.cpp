@@ -50,6 +50,11 @@ SimilarityTransform umeyamaAlignment(const std::vector<Eigen::Vector3d>& src,
   }
   sigma2_x /= double(n);
   sigma_xy /= double(n);
+  return umeyamaFromMoments(mu_x, mu_y, sigma2_x, sigma_xy, with_scale);
+}
+
+SimilarityTransform umeyamaFromMoments(const Eigen::Vector3d& mu_x, const Eigen::Vector3d& mu_y, double sigma2_x,
+                                       const Eigen::Matrix3d& sigma_xy, bool with_scale) {
   if (!(sigma2_x > 0.0)) {
     throw std::invalid_argument("umeyamaAlignment: all estimated positions are identical");
   }
@@ -68,13 +73,15 @@ SimilarityTransform umeyamaAlignment(const std::vector<Eigen::Vector3d>& src,
   return T;
 }
 
-Trajectory applyAlignment(const SimilarityTransform& transform, const Trajectory& trajectory) {
+StampedPose alignedPose(const SimilarityTransform& transform, const StampedPose& pose) {
   const Eigen::Quaterniond q_align(transform.R);
-  Trajectory out = trajectory;
-  for (auto& pose : out) {
-    pose.p_w_b = transform.apply(pose.p_w_b);
-    pose.q_w_b = (q_align * pose.q_w_b).normalized();
-  }
+  return {pose.t, transform.apply(pose.p_w_b), (q_align * pose.q_w_b).normalized()};
+}
+
+Trajectory applyAlignment(const SimilarityTransform& transform, const Trajectory& trajectory) {
+  Trajectory out;
+  out.reserve(trajectory.size());
+  for (const auto& pose : trajectory) out.push_back(alignedPose(transform, pose));
   return out;
 }
 

@@ -48,7 +48,14 @@ struct SimilarityTransform {
 SimilarityTransform umeyamaAlignment(const std::vector<Eigen::Vector3d>& src,
                                      const std::vector<Eigen::Vector3d>& dst, bool with_scale);
 
+// The fit from the moments above (mu_x, mu_y, sigma_x^2, Sigma_xy), for
+// callers that accumulate them over a stream. Throws std::invalid_argument
+// when sigma_x^2 is not > 0 (all source points identical).
+SimilarityTransform umeyamaFromMoments(const Eigen::Vector3d& mu_x, const Eigen::Vector3d& mu_y, double sigma2_x,
+                                       const Eigen::Matrix3d& sigma_xy, bool with_scale);
+
 // Applies the transform to every pose: p' = s R p + t, q' = q(R) * q.
 Trajectory applyAlignment(const SimilarityTransform& transform, const Trajectory& trajectory);
+StampedPose alignedPose(const SimilarityTransform& transform, const StampedPose& pose);
 
 }  // namespace balins::eval

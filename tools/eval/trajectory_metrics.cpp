@@ -18,7 +18,9 @@ double wrapDeg(double angle) {
   return a - 180.0;
 }
 
-void checkOptions(const EvaluationOptions& options) {
+}  // namespace
+
+void checkEvaluationOptions(const EvaluationOptions& options) {
   if (!(options.max_dt >= 0.0) || !std::isfinite(options.max_dt)) {
     throw std::invalid_argument("evaluation: max_dt must be finite and >= 0");
   }
@@ -31,6 +33,8 @@ void checkOptions(const EvaluationOptions& options) {
     }
   }
 }
+
+namespace {
 
 // Relative pose B^-1 A as (rotation, translation).
 struct RelativePose {
@@ -57,13 +61,9 @@ void computeRpe(const Trajectory& gt, const Trajectory& est, const EvaluationOpt
       j = std::max(j, i);
       while (j < n && !(distance[j] > distance[i] + length)) ++j;
       if (j == n) break;  // later starts cannot find an end either
-      const RelativePose G = between(gt[i], gt[j]);
-      const RelativePose E = between(est[i], est[j]);
-      // D = G^-1 E: |trans(D)| = |R_G^T (p_E - p_G)| = |p_E - p_G|.
-      const double t_err = (E.p - G.p).norm();
-      const double r_err = rotationAngleDeg(G.q.conjugate() * E.q);
-      translation.push_back(100.0 * t_err / length);
-      rotation.push_back(100.0 * r_err / length);
+      const RpeSegmentError e = rpeSegmentError(gt[i], gt[j], est[i], est[j], length);
+      translation.push_back(e.translation_pct);
+      rotation.push_back(e.rotation_deg_per_100m);
     }
     all_translation.insert(all_translation.end(), translation.begin(), translation.end());
     all_rotation.insert(all_rotation.end(), rotation.begin(), rotation.end());
@@ -76,6 +76,18 @@ void computeRpe(const Trajectory& gt, const Trajectory& est, const EvaluationOpt
   result.rpe_translation_pct = computeStatistics(std::move(all_translation));
   result.rpe_rotation_deg_per_100m = computeStatistics(std::move(all_rotation));
 }
+
+}  // namespace
+
+RpeSegmentError rpeSegmentError(const StampedPose& gt_i, const StampedPose& gt_j, const StampedPose& est_i,
+                                const StampedPose& est_j, double length) {
+  const RelativePose G = between(gt_i, gt_j);
+  const RelativePose E = between(est_i, est_j);
+  // D = G^-1 E: |trans(D)| = |R_G^T (p_E - p_G)| = |p_E - p_G|.
+  return {100.0 * (E.p - G.p).norm() / length, 100.0 * rotationAngleDeg(G.q.conjugate() * E.q) / length};
+}
+
+namespace {
 
 std::string timeRange(const Trajectory& trajectory) {
   std::ostringstream out;
@@ -156,7 +168,7 @@ double firstPoseEndDrift(const Trajectory& gt, const Trajectory& est, const std:
 
 EvaluationResult evaluateTrajectory(const Trajectory& gt, const Trajectory& est,
                                     const EvaluationOptions& options) {
-  checkOptions(options);
+  checkEvaluationOptions(options);
   if (gt.empty() || est.empty()) throw std::invalid_argument("evaluation: empty trajectory");
   EvaluationResult result;
   result.options = options;

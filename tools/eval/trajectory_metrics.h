@@ -108,6 +108,17 @@ struct EvaluationResult {
   Trajectory est_aligned;           // the whole estimate after the alignment
 };
 
+// Throws std::invalid_argument for bad options (max_dt, stride, lengths).
+void checkEvaluationOptions(const EvaluationOptions& options);
+
+// The RPE of one segment from pose i to pose j (header: D = G^-1 E).
+struct RpeSegmentError {
+  double translation_pct = 0.0;
+  double rotation_deg_per_100m = 0.0;
+};
+RpeSegmentError rpeSegmentError(const StampedPose& gt_i, const StampedPose& gt_j, const StampedPose& est_i,
+                                const StampedPose& est_j, double length);
+
 // Evaluates est against gt. Throws std::invalid_argument for bad options and
 // std::runtime_error when fewer than 3 poses are associated (the message
 // gives both time ranges, the usual cause being different clocks).

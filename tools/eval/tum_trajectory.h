@@ -19,6 +19,7 @@
 #pragma once
 
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,22 @@ constexpr double kTumQuaternionNormTolerance = 1e-3;
 
 // Reads a TUM file. Throws std::runtime_error ("path:line: ...") on bad input.
 Trajectory readTumTrajectory(const std::string& path);
+
+// The same reading one pose at a time, for files too long to hold (the
+// evaluation of a long run reads its trajectories several times instead).
+class TumReader {
+ public:
+  explicit TumReader(const std::string& path);  // throws if it cannot be opened
+  ~TumReader();
+  TumReader(const TumReader&) = delete;
+  TumReader& operator=(const TumReader&) = delete;
+  // The next pose; false at the end of the file (which must have held one).
+  bool next(StampedPose* pose);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 // Same, from a stream; source_name is used in error messages.
 Trajectory parseTumTrajectory(std::istream& in, const std::string& source_name);
 
