@@ -55,10 +55,10 @@ if(TARGET balins_sim)
       test_sim_simulate.cpp
     LIBS balins_sim)
 endif()
-if(TARGET balins_dataset)
+if(TARGET balins_dataset_feed)
   balins_add_test(test_dataset
     SOURCES test_dataset_io.cpp
-    LIBS balins_dataset)
+    LIBS balins_dataset_feed)
 endif()
 
 # The result files of `balins run` (tools/cli): streamed lines, event order;

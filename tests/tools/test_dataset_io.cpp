@@ -4,8 +4,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <tuple>
 
 #include "tools/dataset/dataset.h"
+#include "tools/dataset/dataset_feed.h"
 
 using namespace balins;
 using namespace balins::dataset;
@@ -312,4 +315,52 @@ TEST_CASE("dataset: reader rejects bad input naming file and line", "[dataset]")
     writeText(ds + "/sensors.yaml", y.substr(0, at) + "R_b_r: [1, 0, 0, 0]\n" + y.substr(y.find('\n', at) + 1));
     CHECK_THROWS_WITH(Dataset::open(ds), Contains("sensors.yaml") && Contains("extrinsic.R_b_r") && Contains("bare"));
   }
+}
+
+TEST_CASE("dataset: samples read as fed reach the estimator as the held ones do", "[dataset]") {
+  const std::string dir = writeSmallDataset("ds_streamed_feed");
+  dropImuSamples(dir, [](int k) { return k >= 100 && k < 200; });  // one gap, reported either way
+  const auto feedAll = [&](bool hold) {
+    DatasetReadOptions read;
+    read.hold_samples = hold;
+    const Dataset ds = Dataset::open(dir, read);
+    CHECK(ds.imu().empty() == !hold);
+    CHECK(ds.groundTruth().empty() == !hold);
+    CHECK(ds.hasGroundTruth());
+    balins::EstimatorOptions o;
+    applySensors(ds.sensors(), &o);
+    balins::Estimator e(o);
+    std::vector<std::string> events, warnings = ds.warnings();
+    e.setEventCallback([&](const balins::EstimatorEvent& ev) { events.push_back(ev.message); });
+    FeedOptions feed;
+    feed.warnings = &warnings;
+    const double fed = feedDataset(ds, e, feed);
+    return std::make_tuple(fed, e.statistics().imu_samples, e.statistics().frames_received, events, warnings);
+  };
+  const auto held = feedAll(true), streamed = feedAll(false);
+  CHECK(std::get<1>(held) == 300);
+  CHECK(held == streamed);
+  REQUIRE(std::get<4>(streamed).size() == 1);
+  CHECK_THAT(std::get<4>(streamed)[0], Contains("imu.csv:102"));
+}
+
+TEST_CASE("dataset: a bad IMU line read as fed is an error naming file and line", "[dataset]") {
+  const std::string dir = writeSmallDataset("ds_streamed_bad");
+  std::ifstream in(dir + "/imu.csv");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t line50 = [&] {
+    std::size_t at = 0;
+    for (int n = 1; n < 50; ++n) at = text.find('\n', at) + 1;
+    return at;
+  }();
+  text.replace(line50, text.find(',', line50) - line50, "0.5");  // goes back in time
+  writeText(dir + "/imu.csv", text);
+  DatasetReadOptions read;
+  read.hold_samples = false;
+  const Dataset ds = Dataset::open(dir, read);  // the header only
+  balins::EstimatorOptions o;
+  applySensors(ds.sensors(), &o);
+  balins::Estimator e(o);
+  CHECK_THROWS_WITH(feedDataset(ds, e), Contains("imu.csv:50") && Contains("not after"));
+  CHECK_THROWS_WITH(Dataset::open(dir), Contains("imu.csv:50") && Contains("not after"));
 }

@@ -30,6 +30,7 @@
 #include "tools/dataset/dataset.h"
 #include "tools/dataset/dataset_feed.h"
 #include "tools/eval/metrics_report.h"
+#include "tools/eval/streamed_evaluation.h"
 #include "tools/eval/trajectory_metrics.h"
 #include "tools/eval/tum_trajectory.h"
 
@@ -253,7 +254,9 @@ int runRun(int argc, char** argv) {
   config::SensorSetup setup;
   bool has_dataset = false;
   if (!is_bag) {
-    ds = dataset::Dataset::open(args.input);
+    dataset::DatasetReadOptions read;
+    read.hold_samples = false;  // read as fed: a long run holds no per-sample data
+    ds = dataset::Dataset::open(args.input, read);
     has_dataset = true;
     checkFlagsForDataset(args.sensors, ds.sensors().accel_unit);
     dataset::applySensors(ds.sensors(), &options);
@@ -275,7 +278,6 @@ int runRun(int argc, char** argv) {
                  options.window_size, args.out.c_str());
     if (has_dataset) {
       for (const std::string& n : ds.notes()) std::fprintf(stderr, "  %s\n", n.c_str());
-      for (const std::string& w : ds.warnings()) std::fprintf(stderr, "  WARNING %s\n", w.c_str());
     }
     for (const std::string& w : warnings) std::fprintf(stderr, "  WARNING %s\n", w.c_str());
   }
@@ -291,11 +293,17 @@ int runRun(int argc, char** argv) {
   if (!args.quiet) feed.progress = [](double fraction, const std::string& line) { progress(false, fraction, line); };
   dataset::CpuStopwatch estimator_cpu;
   feed.estimator_cpu = &estimator_cpu;
+  std::vector<std::string> imu_gaps;
+  feed.warnings = &imu_gaps;
   const double duration =
       is_bag ? feedBag(args.input, setup, {args.duration, args.quiet, stopRequested, &estimator_cpu}, estimator, &warnings)
              : dataset::feedDataset(ds, estimator, feed);
   estimator_cpu.measure([&] { estimator.finish(); });
   recorder.close();
+  for (const std::string& w : imu_gaps) {
+    if (!args.quiet) std::fprintf(stderr, "  WARNING %s\n", w.c_str());
+    warnings.push_back(w);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const bool interrupted = stopRequested();
   if (!estimator.isInitialized() && !interrupted) {
@@ -326,7 +334,7 @@ int runRun(int argc, char** argv) {
   summary << std::setprecision(5) << "extrinsic        p_b_r [" << cal.p_b_r.transpose() << "] m, q_wxyz ["
           << cal.q_b_r.w() << " " << cal.q_b_r.x() << " " << cal.q_b_r.y() << " " << cal.q_b_r.z()
           << "]\ntime delay       " << 1e3 * cal.time_delay << " ms\n";
-  if (!recorder.keyframes().empty()) summary << biasSummary(estimator, recorder.lastKeyframe());
+  if (recorder.keyframeCount() > 0) summary << biasSummary(estimator, recorder.lastKeyframe());
   for (const std::string& w : warnings) summary << "WARNING          " << w << "\n";
   double ext_rot_err = std::nan(""), ext_pos_err = std::nan(""), td_err = std::nan("");
   if (has_dataset && ds.hasTruth()) {
@@ -340,15 +348,17 @@ int runRun(int argc, char** argv) {
   std::string metrics_json = "null", keyframe_json = "null";
   double ate = std::nan(""), are = std::nan(""), kf_ate = std::nan(""), kf_are = std::nan("");
   std::string alignment_json = alignmentJson(nullptr);
-  if (has_dataset && ds.hasGroundTruth() && recorder.realtime().size() >= 3) {  // 3: an alignment's minimum
-    const eval::EvaluationResult rt = eval::evaluateTrajectory(ds.groundTruth(), recorder.realtime());
+  if (has_dataset && ds.hasGroundTruth() && recorder.realtimeCount() >= 3) {  // 3: an alignment's minimum
+    const eval::EvaluationResult rt =
+        eval::evaluateTrajectoryFiles(ds.groundTruthPath(), dir + "trajectory_realtime.txt");
     alignment_json = alignmentJson(&rt);
     metrics_json = eval::evaluationToJson(rt);
     writeFileAtomically(dir + "metrics.json", metrics_json);
     ate = rt.ate_m.rmse;
     are = rt.are_deg.rmse;
-    if (recorder.keyframes().size() >= 3) {
-      const eval::EvaluationResult kf = eval::evaluateTrajectory(ds.groundTruth(), recorder.keyframes());
+    if (recorder.keyframeCount() >= 3) {
+      const eval::EvaluationResult kf =
+          eval::evaluateTrajectoryFiles(ds.groundTruthPath(), dir + "trajectory_keyframes.txt");
       keyframe_json = eval::evaluationToJson(kf);
       writeFileAtomically(dir + "metrics_keyframes.json", keyframe_json);
       kf_ate = kf.ate_m.rmse;

@@ -16,12 +16,12 @@ void RunRecorder::attach(Estimator& e) {
   e.setRealtimeCallback([this](const RealtimePose& p) {
     streams_.writeNewTimings(estimator_->keyframeTimings());
     streams_.writeRealtime(p);
-    realtime_.push_back({p.t, p.p_w_b, p.q_w_b});
+    ++realtime_count_;
   });
   e.setKeyframeCallback([this](const KeyframeEstimate& k) {
     streams_.writeNewTimings(estimator_->keyframeTimings());
     streams_.writeKeyframe(k);
-    keyframes_.push_back({k.t, k.p_w_b, k.q_w_b});
+    ++keyframe_count_;
     last_keyframe_ = k;
   });
   e.setCalibrationCallback([this](const CalibrationEstimate& c) {

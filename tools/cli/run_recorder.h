@@ -1,6 +1,7 @@
 // What `balins run` keeps of the estimator's outputs: each output goes to its
-// result file at once (ResultStreams), the trajectories also stay in memory
-// for the metrics computed at the end, and events are echoed to stderr.
+// result file at once (ResultStreams), and events are echoed to stderr. The
+// trajectories are not held (a long run would grow with them): the metrics
+// at the end read the files (tools/eval/streamed_evaluation.h).
 #pragma once
 
 #include <memory>
@@ -8,7 +9,6 @@
 
 #include "core/estimator.h"
 #include "tools/cli/result_streams.h"
-#include "tools/eval/tum_trajectory.h"
 
 namespace balins::cli {
 
@@ -22,8 +22,8 @@ class RunRecorder {
   // After the estimator's finish(): the last timings and held events.
   void close();
 
-  const eval::Trajectory& realtime() const { return realtime_; }
-  const eval::Trajectory& keyframes() const { return keyframes_; }
+  std::size_t realtimeCount() const { return realtime_count_; }
+  std::size_t keyframeCount() const { return keyframe_count_; }
   const KeyframeEstimate& lastKeyframe() const { return last_keyframe_; }
   // The last event line ("" when none): the reason an initialization failed.
   const std::string& lastEvent() const { return last_event_; }
@@ -33,7 +33,7 @@ class RunRecorder {
 
   ResultStreams streams_;
   const Estimator* estimator_ = nullptr;
-  eval::Trajectory realtime_, keyframes_;
+  std::size_t realtime_count_ = 0, keyframe_count_ = 0;
   KeyframeEstimate last_keyframe_;
   std::string last_event_;
   int printed_routine_events_ = 0;

@@ -12,13 +12,11 @@ namespace balins::dataset {
 
 namespace fs = std::filesystem;
 
-namespace {
-
 // One line per gap, the first kListedGaps of them, then their count: a
 // driver that drops samples all the time would otherwise fill the screen.
 constexpr std::size_t kListedGaps = 10;
 
-std::vector<std::string> gapWarnings(const std::string& path, const std::vector<ImuGap>& gaps, double limit) {
+std::vector<std::string> imuGapWarnings(const std::string& path, const std::vector<ImuGap>& gaps, double limit) {
   std::vector<std::string> out;
   double longest = 0.0;
   for (const ImuGap& g : gaps) {
@@ -35,38 +33,50 @@ std::vector<std::string> gapWarnings(const std::string& path, const std::vector<
   return out;
 }
 
-}  // namespace
-
 Dataset Dataset::open(const std::string& dir, const DatasetReadOptions& options) {
   Dataset ds;
   ds.dir_ = dir;
   if (!fs::is_directory(dir)) throw DatasetError(dir + ": not a dataset directory (missing or not a directory)");
   ds.sensors_ = readSensorsYaml((fs::path(dir) / "sensors.yaml").string());
-  const std::string imu_path = (fs::path(dir) / "imu.csv").string();
+  const std::string imu_path = ds.imuPath();
   std::string unit;
-  const double gap_limit = options.imu_gap_warning > 0.0 ? options.imu_gap_warning : 10.0 / ds.sensors_.imu_rate;
-  std::vector<ImuGap> gaps;
-  ds.imu_ = readImuCsv(imu_path, &unit, gap_limit, &gaps);
-  ds.warnings_ = gapWarnings(imu_path, gaps, gap_limit);
+  ds.imu_gap_limit_ = options.imu_gap_warning > 0.0 ? options.imu_gap_warning : 10.0 / ds.sensors_.imu_rate;
+  ds.hold_samples_ = options.hold_samples;
+  if (options.hold_samples) {
+    std::vector<ImuGap> gaps;
+    ds.imu_ = readImuCsv(imu_path, &unit, ds.imu_gap_limit_, &gaps);
+    ds.warnings_ = imuGapWarnings(imu_path, gaps, ds.imu_gap_limit_);
+  } else {
+    unit = ImuCsvReader(imu_path).accelUnit();
+  }
   if (unit != ds.sensors_.accel_unit) {
     throw DatasetError(imu_path + ":1: header says accel unit '" + unit + "' but sensors.yaml says '" +
                        ds.sensors_.accel_unit + "'");
   }
   // The one unit conversion at the input boundary (imu/imu_input.h).
-  const AccelUnit accel_unit = parseAccelUnit(unit);
-  if (accel_unit != AccelUnit::kMetersPerSecondSquared) {
-    for (auto& s : ds.imu_) s = toSiUnits(s, accel_unit);
-    ds.notes_.push_back(unitConversionNote(accel_unit));
+  ds.accel_unit_ = parseAccelUnit(unit);
+  if (ds.accel_unit_ != AccelUnit::kMetersPerSecondSquared) {
+    for (auto& s : ds.imu_) s = toSiUnits(s, ds.accel_unit_);
+    ds.notes_.push_back(unitConversionNote(ds.accel_unit_));
   }
   ds.frames_ = readFrameIndex((fs::path(dir) / "lidar" / "index.csv").string());
-  const fs::path gt = fs::path(dir) / "groundtruth.txt";
-  if (fs::exists(gt)) ds.groundtruth_ = eval::readTumTrajectory(gt.string());
+  const fs::path gt = ds.groundTruthPath();
+  ds.has_groundtruth_ = fs::exists(gt);
+  if (ds.has_groundtruth_ && options.hold_samples) ds.groundtruth_ = eval::readTumTrajectory(gt.string());
   const fs::path truth = fs::path(dir) / "truth.yaml";
   if (fs::exists(truth)) {
     ds.truth_ = readTruthYaml(truth.string());
     ds.has_truth_ = true;
   }
   return ds;
+}
+
+std::string Dataset::imuPath() const { return (fs::path(dir_) / "imu.csv").string(); }
+
+std::string Dataset::groundTruthPath() const { return (fs::path(dir_) / "groundtruth.txt").string(); }
+
+ImuSample Dataset::inSiUnits(const ImuSample& raw) const {
+  return accel_unit_ == AccelUnit::kMetersPerSecondSquared ? raw : toSiUnits(raw, accel_unit_);
 }
 
 LidarFrame Dataset::readFrame(std::size_t i) const {

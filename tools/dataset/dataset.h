@@ -3,7 +3,8 @@
 // Reader:
 //   auto ds = dataset::Dataset::open("out/campus_01");   // validates everything but the frames' bodies
 //   ds.sensors()            DatasetSensors (sensors.yaml)
-//   ds.imu()                std::vector<ImuSample>, SI units (accel in g converted once, noted in notes())
+//   ds.imu()                std::vector<ImuSample>, SI units (accel in g converted once, noted in notes());
+//                           empty when opened with hold_samples false (then fed from imu.csv as read)
 //   ds.frameCount(), ds.frameIndex(i)  the index entries (timestamp on the LiDAR clock)
 //   ds.readFrame(i)         LidarFrame, read and validated on demand (lidar/NNNNNN.ply)
 //   ds.groundTruth()        TUM poses (eval::StampedPose) if groundtruth.txt exists
@@ -21,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "imu/imu_input.h"
 #include "tools/dataset/dataset_io.h"
 #include "tools/eval/tum_trajectory.h"
 
@@ -30,7 +32,15 @@ struct DatasetReadOptions {
   // s; a larger gap between IMU samples gives a warning (<= 0: 10 nominal
   // periods). It is no error: the estimator bridges or restarts across it.
   double imu_gap_warning = 0.0;
+  // false: open() reads neither imu.csv's samples (only its header) nor
+  // groundtruth.txt; feedDataset reads the samples as it feeds them and
+  // reports the gaps then (FeedOptions::warnings), and an evaluation reads
+  // groundTruthPath() itself. A long run then holds no per-sample data.
+  bool hold_samples = true;
 };
+
+// One warning per IMU gap (path:line), the first ten, then their count.
+std::vector<std::string> imuGapWarnings(const std::string& path, const std::vector<ImuGap>& gaps, double limit);
 
 class Dataset {
  public:
@@ -38,14 +48,22 @@ class Dataset {
 
   const std::string& directory() const { return dir_; }
   const DatasetSensors& sensors() const { return sensors_; }
+  // Empty unless the samples are held (DatasetReadOptions::hold_samples).
   const std::vector<ImuSample>& imu() const { return imu_; }
+  bool holdsSamples() const { return hold_samples_; }
+  std::string imuPath() const;
+  double imuGapLimit() const { return imu_gap_limit_; }
+  // A sample of imu.csv in SI units (the one conversion at the input).
+  ImuSample inSiUnits(const ImuSample& raw) const;
   std::size_t frameCount() const { return frames_.size(); }
   const FrameIndexEntry& frameIndex(std::size_t i) const { return frames_.at(i); }
   // Reads frame i; checks that its header matches the index (timestamp,
   // frame index, point count).
   LidarFrame readFrame(std::size_t i) const;
-  bool hasGroundTruth() const { return !groundtruth_.empty(); }
+  bool hasGroundTruth() const { return has_groundtruth_; }
+  // Empty unless the samples are held.
   const eval::Trajectory& groundTruth() const { return groundtruth_; }
+  std::string groundTruthPath() const;
   bool hasTruth() const { return has_truth_; }
   const DatasetTruth& truth() const { return truth_; }
   const std::vector<std::string>& notes() const { return notes_; }
@@ -58,6 +76,10 @@ class Dataset {
   std::vector<ImuSample> imu_;
   std::vector<FrameIndexEntry> frames_;
   eval::Trajectory groundtruth_;
+  bool has_groundtruth_ = false;
+  bool hold_samples_ = true;
+  double imu_gap_limit_ = 0.0;
+  AccelUnit accel_unit_ = AccelUnit::kMetersPerSecondSquared;
   bool has_truth_ = false;
   DatasetTruth truth_;
   std::vector<std::string> notes_;

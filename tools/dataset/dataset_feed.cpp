@@ -1,6 +1,8 @@
 #include "tools/dataset/dataset_feed.h"
 
 #include <algorithm>
+#include <limits>
+#include <memory>
 #include <stdexcept>
 
 namespace balins::dataset {
@@ -18,14 +20,58 @@ void applySensors(const DatasetSensors& s, EstimatorOptions* o) {
 
 namespace {
 
+// The data set's IMU samples in order: from memory when it holds them, else
+// read from imu.csv as they are taken.
+class ImuSource {
+ public:
+  explicit ImuSource(const Dataset& ds) : ds_(ds) {
+    if (!ds.holdsSamples()) reader_ = std::make_unique<ImuCsvReader>(ds.imuPath(), ds.imuGapLimit());
+    advance();
+  }
+  bool has() const { return has_; }
+  const ImuSample& peek() const { return current_; }
+  void pop() { advance(); }
+  // The gaps found so far (read as fed; a held data set reported them at open).
+  std::vector<ImuGap> gaps() const { return reader_ ? reader_->gaps() : std::vector<ImuGap>{}; }
+
+ private:
+  void advance() {
+    if (!reader_) {
+      has_ = next_ < ds_.imu().size();
+      if (has_) current_ = ds_.imu()[next_++];
+      return;
+    }
+    ImuSample raw;
+    has_ = reader_->next(&raw);
+    if (has_) current_ = ds_.inSiUnits(raw);
+  }
+
+  const Dataset& ds_;
+  std::unique_ptr<ImuCsvReader> reader_;
+  std::size_t next_ = 0;
+  ImuSample current_;
+  bool has_ = false;
+};
+
 template <class ReadFrame>
 double feed(const Dataset& ds, const ReadFrame& read_frame, Estimator& estimator, const FeedOptions& options) {
-  const std::vector<ImuSample>& imu = ds.imu();
-  if (imu.empty()) throw std::invalid_argument(ds.directory() + ": the dataset has no IMU samples");
-  const double t0 = imu.front().t;
-  const double t_stop = options.duration > 0.0 ? t0 + options.duration : imu.back().t;
+  ImuSource imu(ds);
+  if (!imu.has()) throw std::invalid_argument(ds.directory() + ": the dataset has no IMU samples");
+  const double t0 = imu.peek().t;
+  const double t_stop = options.duration > 0.0 ? t0 + options.duration : std::numeric_limits<double>::infinity();
+  // For the progress lines only: where the data ends.
+  const double t_last = std::min(t_stop, ds.holdsSamples()       ? ds.imu().back().t
+                                         : ds.frameCount() > 0 ? ds.frameIndex(ds.frameCount() - 1).timestamp
+                                                               : t0);
   const auto stopped = [&] { return options.stop && options.stop(); };
-  std::size_t next_imu = 0;
+  bool fed_any = false;
+  double last_fed = t0;
+  const auto feedImu = [&] {
+    last_fed = imu.peek().t;
+    fed_any = true;
+    measuredBy(options.estimator_cpu, [&] { estimator.addImu(imu.peek()); });
+    imu.pop();
+  };
   int last_decile = -1;
   for (std::size_t i = 0; i < ds.frameCount(); ++i) {
     const double ts = ds.frameIndex(i).timestamp;
@@ -33,22 +79,24 @@ double feed(const Dataset& ds, const ReadFrame& read_frame, Estimator& estimator
     const LidarFrame& frame = read_frame(i);
     double t_end = frame.timestamp;
     for (const LidarPoint& p : frame.points) t_end = std::max(t_end, frame.timestamp + p.time_offset);
-    while (next_imu < imu.size() && imu[next_imu].t <= t_end && imu[next_imu].t <= t_stop) {
-      measuredBy(options.estimator_cpu, [&] { estimator.addImu(imu[next_imu++]); });
-    }
+    while (imu.has() && imu.peek().t <= t_end && imu.peek().t <= t_stop) feedImu();
+    if (!imu.has() && last_fed < ts) break;  // frames after the last IMU sample are not fed
     measuredBy(options.estimator_cpu, [&] { estimator.addLidarFrame(frame); });
-    const int decile = static_cast<int>(10.0 * (ts - t0) / std::max(t_stop - t0, 1e-9));
+    const int decile = static_cast<int>(10.0 * (ts - t0) / std::max(t_last - t0, 1e-9));
     if (options.progress && decile != last_decile) {
       last_decile = decile;
-      options.progress((ts - t0) / (t_stop - t0), "t=" + std::to_string(ts - t0).substr(0, 6) + " s, frame " +
-                                                      std::to_string(i) + ", " +
-                                                      std::to_string(estimator.statistics().keyframes) + " keyframes");
+      options.progress((ts - t0) / std::max(t_last - t0, 1e-9),
+                       "t=" + std::to_string(ts - t0).substr(0, 6) + " s, frame " + std::to_string(i) + ", " +
+                           std::to_string(estimator.statistics().keyframes) + " keyframes");
     }
   }
-  while (next_imu < imu.size() && imu[next_imu].t <= t_stop && !stopped()) {
-    measuredBy(options.estimator_cpu, [&] { estimator.addImu(imu[next_imu++]); });
+  while (imu.has() && imu.peek().t <= t_stop && !stopped()) feedImu();
+  if (options.warnings) {
+    for (const std::string& w : imuGapWarnings(ds.imuPath(), imu.gaps(), ds.imuGapLimit())) {
+      options.warnings->push_back(w);
+    }
   }
-  return next_imu > 0 ? imu[next_imu - 1].t - t0 : 0.0;
+  return fed_any ? last_fed - t0 : 0.0;
 }
 
 }  // namespace

@@ -32,10 +32,14 @@ struct FeedOptions {
   std::function<bool()> stop;
   // If set: receives the CPU time spent inside the estimator's calls.
   CpuStopwatch* estimator_cpu = nullptr;
+  // If set: receives the IMU gap warnings of a data set whose samples are
+  // read as fed (DatasetReadOptions::hold_samples false), after the feeding.
+  std::vector<std::string>* warnings = nullptr;
 };
 
-// For each frame (in order, up to the duration): the IMU samples up to the
-// frame's end time, then the frame; then the remaining IMU samples. Frames
+// For each frame (in order, up to the duration and the last IMU sample): the
+// IMU samples up to the frame's end time, then the frame; then the
+// remaining IMU samples (from memory, or read from imu.csv as fed). Frames
 // are read from disk one at a time, or taken from `frames` (all of the
 // dataset's frames, read before: bench_estimator times the estimator only).
 // Returns the duration fed (s): up to the last IMU sample fed. Does not call

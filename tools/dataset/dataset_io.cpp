@@ -137,45 +137,65 @@ void writeImuCsv(const std::string& path, const std::vector<ImuSample>& samples,
   closeOut(out, path);
 }
 
-std::vector<ImuSample> readImuCsv(const std::string& path, std::string* accel_unit, double gap_limit,
-                                  std::vector<ImuGap>* gaps) {
-  const auto lines = readLines(path, "the IMU file");
-  if (lines.empty()) fail(path, 0, "empty file (expected a header line and samples)");
-  if (lines[0] == imuCsvHeader("m/s^2")) {
-    *accel_unit = "m/s^2";
-  } else if (lines[0] == imuCsvHeader("g")) {
-    *accel_unit = "g";
+ImuCsvReader::ImuCsvReader(const std::string& path, double gap_limit)
+    : path_(path), in_(openIn(path, "the IMU file")), gap_limit_(gap_limit) {
+  std::string header;
+  if (!std::getline(in_, header)) fail(path, 0, "empty file (expected a header line and samples)");
+  if (!header.empty() && header.back() == '\r') header.pop_back();
+  line_ = 1;
+  if (header == imuCsvHeader("m/s^2")) {
+    accel_unit_ = "m/s^2";
+  } else if (header == imuCsvHeader("g")) {
+    accel_unit_ = "g";
   } else {
-    fail(path, 1, "unknown header '" + lines[0] + "', expected '" + imuCsvHeader("m/s^2") + "' or '" +
+    fail(path, 1, "unknown header '" + header + "', expected '" + imuCsvHeader("m/s^2") + "' or '" +
                       imuCsvHeader("g") + "'");
   }
+}
+
+bool ImuCsvReader::next(ImuSample* sample) {
   static const char* kCols[7] = {"t", "gx", "gy", "gz", "ax", "ay", "az"};
-  std::vector<ImuSample> samples;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    const std::size_t ln = i + 1;
-    if (lines[i].empty()) {
-      if (i + 1 == lines.size()) break;  // trailing newline
-      fail(path, ln, "empty line");
-    }
-    const auto f = splitCsv(lines[i]);
-    if (f.size() != 7) fail(path, ln, "expected 7 comma-separated values, found " + std::to_string(f.size()));
-    double v[7];
-    for (int k = 0; k < 7; ++k) v[k] = parseNumber(f[k], path, ln, kCols[k]);
-    ImuSample s;
-    s.t = v[0];
-    s.gyro = Eigen::Vector3d(v[1], v[2], v[3]);
-    s.accel = Eigen::Vector3d(v[4], v[5], v[6]);
-    if (!samples.empty()) {
-      const double dt = s.t - samples.back().t;
-      if (!(dt > 0.0)) {
-        fail(path, ln, "timestamp " + formatDouble(s.t) + " is not after the previous one (" +
-                           formatDouble(samples.back().t) + ")");
-      }
-      if (gaps && gap_limit > 0.0 && dt > gap_limit) gaps->push_back({ln, s.t, dt});
-    }
-    samples.push_back(s);
+  std::string text;
+  if (!std::getline(in_, text)) {
+    if (count_ == 0) fail(path_, 0, "no IMU samples after the header");
+    return false;
   }
-  if (samples.empty()) fail(path, 0, "no IMU samples after the header");
+  ++line_;
+  if (!text.empty() && text.back() == '\r') text.pop_back();
+  if (text.empty()) {
+    if (in_.peek() == std::char_traits<char>::eof()) return next(sample);  // a trailing newline
+    fail(path_, line_, "empty line");
+  }
+  const auto f = splitCsv(text);
+  if (f.size() != 7) fail(path_, line_, "expected 7 comma-separated values, found " + std::to_string(f.size()));
+  double v[7];
+  for (int k = 0; k < 7; ++k) v[k] = parseNumber(f[k], path_, line_, kCols[k]);
+  ImuSample s;
+  s.t = v[0];
+  s.gyro = Eigen::Vector3d(v[1], v[2], v[3]);
+  s.accel = Eigen::Vector3d(v[4], v[5], v[6]);
+  if (count_ > 0) {
+    const double dt = s.t - previous_t_;
+    if (!(dt > 0.0)) {
+      fail(path_, line_, "timestamp " + formatDouble(s.t) + " is not after the previous one (" +
+                             formatDouble(previous_t_) + ")");
+    }
+    if (gap_limit_ > 0.0 && dt > gap_limit_) gaps_.push_back({line_, s.t, dt});
+  }
+  ++count_;
+  previous_t_ = s.t;
+  *sample = s;
+  return true;
+}
+
+std::vector<ImuSample> readImuCsv(const std::string& path, std::string* accel_unit, double gap_limit,
+                                  std::vector<ImuGap>* gaps) {
+  ImuCsvReader reader(path, gap_limit);
+  *accel_unit = reader.accelUnit();
+  std::vector<ImuSample> samples;
+  ImuSample s;
+  while (reader.next(&s)) samples.push_back(s);
+  if (gaps) *gaps = reader.gaps();
   return samples;
 }
 

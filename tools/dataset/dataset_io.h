@@ -5,6 +5,7 @@
 #pragma once
 
 #include <stdexcept>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,28 @@ struct ImuGap {
 // is appended to *gaps when gaps is given.
 std::vector<ImuSample> readImuCsv(const std::string& path, std::string* accel_unit, double gap_limit = 0.0,
                                   std::vector<ImuGap>* gaps = nullptr);
+
+// The same reading one sample at a time, for a data set too long to hold
+// (`balins run` feeds its samples as they are read). The header is read and
+// checked by the constructor; next() throws DatasetError (path:line) on a
+// bad line, and on an end of file before any sample.
+class ImuCsvReader {
+ public:
+  ImuCsvReader(const std::string& path, double gap_limit = 0.0);
+  const std::string& accelUnit() const { return accel_unit_; }
+  bool next(ImuSample* sample);  // false at the end of the file
+  const std::vector<ImuGap>& gaps() const { return gaps_; }
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  double gap_limit_;
+  std::string accel_unit_;
+  std::size_t line_ = 0;
+  std::size_t count_ = 0;
+  double previous_t_ = 0.0;
+  std::vector<ImuGap> gaps_;
+};
 
 // ---- lidar/NNNNNN.ply
 void writePlyFrame(const std::string& path, const LidarFrame& frame, int frame_index);
