@@ -396,16 +396,23 @@ void writeFrameIndex(const std::string& path, const std::vector<FrameIndexEntry>
   closeOut(out, path);
 }
 
+// Line by line, not through readLines: a long sequence's index has tens of
+// thousands of lines, whose copies would stay in the process's memory.
 std::vector<FrameIndexEntry> readFrameIndex(const std::string& path) {
-  const auto lines = readLines(path, "the frame index");
-  if (lines.empty() || lines[0] != "index,timestamp_s,file,points") {
+  std::ifstream in = openIn(path, "the frame index");
+  std::string text;
+  const auto nextLine = [&] {
+    if (!std::getline(in, text)) return false;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    return true;
+  };
+  if (!nextLine() || text != "index,timestamp_s,file,points") {
     fail(path, 1, "expected the header 'index,timestamp_s,file,points'");
   }
   std::vector<FrameIndexEntry> out;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    const std::size_t ln = i + 1;
-    if (lines[i].empty() && i + 1 == lines.size()) break;
-    const auto f = splitCsv(lines[i]);
+  for (std::size_t ln = 2; nextLine(); ++ln) {
+    if (text.empty() && in.peek() == std::char_traits<char>::eof()) break;
+    const auto f = splitCsv(text);
     if (f.size() != 4) fail(path, ln, "expected 4 comma-separated values, found " + std::to_string(f.size()));
     FrameIndexEntry e;
     e.index = static_cast<int>(parseInteger(f[0], path, ln, "index"));
@@ -424,6 +431,7 @@ std::vector<FrameIndexEntry> readFrameIndex(const std::string& path) {
     }
     out.push_back(e);
   }
+  out.shrink_to_fit();
   return out;
 }
 
