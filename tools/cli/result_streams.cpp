@@ -1,11 +1,16 @@
 #include "tools/cli/result_streams.h"
 
 #include <algorithm>
+#include <cstdlib>
+#include <fstream>
 #include <exception>
 #include <cstdio>
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "tools/eval/tum_trajectory.h"
 
@@ -92,7 +97,6 @@ void ResultStreams::writeEvent(const EstimatorEvent& event) {
   if (event.t < last_event_time_) {
     // Later than the horizon allowed for: written now, put in order by close().
     events_.writeLine(eventLine(event));
-    written_events_.emplace_back(event.t, eventLine(event));
     events_out_of_order_ = true;
     return;
   }
@@ -111,20 +115,36 @@ void ResultStreams::releaseEvents(double up_to) {
     const auto it = held_events_.begin();
     events_.writeLine(it->second);
     last_event_time_ = it->first;
-    written_events_.emplace_back(it->first, std::move(it->second));
     held_events_.erase(it);
   }
 }
 
+namespace {
+
+// events.txt's lines sorted by their time (stable: same-time events keep
+// their order), read back from the file: the written events are not kept in
+// memory, which would grow with the run, for a rewrite that is rare.
+std::string eventsInTimeOrder(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::pair<double, std::string>> events;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    if (!line.empty()) events.emplace_back(std::strtod(line.c_str(), nullptr), line);
+  }
+  std::stable_sort(events.begin(), events.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::string text = std::string(kEventsHeader) + "\n";
+  for (const auto& e : events) text += e.second + "\n";
+  return text;
+}
+
+}  // namespace
+
 void ResultStreams::close() {
   releaseEvents(std::numeric_limits<double>::infinity());
   if (!events_out_of_order_) return;
-  std::stable_sort(written_events_.begin(), written_events_.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::string text = std::string(kEventsHeader) + "\n";
-  for (const auto& e : written_events_) text += e.second + "\n";
   events_ = LineFile();
-  writeFileAtomically(events_path_, text);
+  writeFileAtomically(events_path_, eventsInTimeOrder(events_path_));
   events_out_of_order_ = false;
 }
 

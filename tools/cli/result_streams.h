@@ -58,7 +58,6 @@ class ResultStreams {
   double newest_time_;
   double last_event_time_;
   std::multimap<double, std::string> held_events_;
-  std::vector<std::pair<double, std::string>> written_events_;  // to rewrite in order
   bool events_out_of_order_ = false;
 };
 
