@@ -59,7 +59,14 @@ Dataset Dataset::open(const std::string& dir, const DatasetReadOptions& options)
     for (auto& s : ds.imu_) s = toSiUnits(s, ds.accel_unit_);
     ds.notes_.push_back(unitConversionNote(ds.accel_unit_));
   }
-  ds.frames_ = readFrameIndex((fs::path(dir) / "lidar" / "index.csv").string());
+  if (options.hold_samples) {
+    ds.frames_ = readFrameIndex(ds.frameIndexPath());
+    ds.frame_count_ = ds.frames_.size();
+    if (!ds.frames_.empty()) ds.last_frame_timestamp_ = ds.frames_.back().timestamp;
+  } else {
+    FrameIndexReader index(ds.frameIndexPath());
+    for (FrameIndexEntry e; index.next(&e); ++ds.frame_count_) ds.last_frame_timestamp_ = e.timestamp;
+  }
   const fs::path gt = ds.groundTruthPath();
   ds.has_groundtruth_ = fs::exists(gt);
   if (ds.has_groundtruth_ && options.hold_samples) ds.groundtruth_ = eval::readTumTrajectory(gt.string());
@@ -79,8 +86,10 @@ ImuSample Dataset::inSiUnits(const ImuSample& raw) const {
   return accel_unit_ == AccelUnit::kMetersPerSecondSquared ? raw : toSiUnits(raw, accel_unit_);
 }
 
-LidarFrame Dataset::readFrame(std::size_t i) const {
-  const FrameIndexEntry& e = frames_.at(i);
+std::string Dataset::frameIndexPath() const { return (fs::path(dir_) / "lidar" / "index.csv").string(); }
+
+LidarFrame Dataset::readFrame(const FrameIndexEntry& e) const {
+  const std::size_t i = static_cast<std::size_t>(e.index);  // its position: checked by the index reader
   const std::string path = (fs::path(dir_) / "lidar" / e.file).string();
   int index = -1;
   LidarFrame f = readPlyFrame(path, &index);

@@ -32,8 +32,9 @@ struct DatasetReadOptions {
   // s; a larger gap between IMU samples gives a warning (<= 0: 10 nominal
   // periods). It is no error: the estimator bridges or restarts across it.
   double imu_gap_warning = 0.0;
-  // false: open() reads neither imu.csv's samples (only its header) nor
-  // groundtruth.txt; feedDataset reads the samples as it feeds them and
+  // false: open() holds neither imu.csv's samples (it reads only the
+  // header) nor groundtruth.txt nor lidar/index.csv's entries (it checks
+  // them and keeps their count); feedDataset reads both as it feeds and
   // reports the gaps then (FeedOptions::warnings), and an evaluation reads
   // groundTruthPath() itself. A long run then holds no per-sample data.
   bool hold_samples = true;
@@ -55,11 +56,16 @@ class Dataset {
   double imuGapLimit() const { return imu_gap_limit_; }
   // A sample of imu.csv in SI units (the one conversion at the input).
   ImuSample inSiUnits(const ImuSample& raw) const;
-  std::size_t frameCount() const { return frames_.size(); }
+  std::size_t frameCount() const { return frame_count_; }
+  double lastFrameTimestamp() const { return last_frame_timestamp_; }  // s; 0 without frames
+  // Throws std::out_of_range unless the samples are held (the index then is
+  // read as fed: FrameIndexReader on frameIndexPath()).
   const FrameIndexEntry& frameIndex(std::size_t i) const { return frames_.at(i); }
-  // Reads frame i; checks that its header matches the index (timestamp,
-  // frame index, point count).
-  LidarFrame readFrame(std::size_t i) const;
+  std::string frameIndexPath() const;
+  // Reads frame i (or the frame of an index entry); checks that its header
+  // matches the index (timestamp, frame index, point count).
+  LidarFrame readFrame(std::size_t i) const { return readFrame(frames_.at(i)); }
+  LidarFrame readFrame(const FrameIndexEntry& entry) const;
   bool hasGroundTruth() const { return has_groundtruth_; }
   // Empty unless the samples are held.
   const eval::Trajectory& groundTruth() const { return groundtruth_; }
@@ -75,6 +81,8 @@ class Dataset {
   DatasetSensors sensors_;
   std::vector<ImuSample> imu_;
   std::vector<FrameIndexEntry> frames_;
+  std::size_t frame_count_ = 0;
+  double last_frame_timestamp_ = 0.0;
   eval::Trajectory groundtruth_;
   bool has_groundtruth_ = false;
   bool hold_samples_ = true;

@@ -53,6 +53,25 @@ class ImuSource {
   bool has_ = false;
 };
 
+// The frame index entries in order: from memory, or read as taken.
+class FrameEntries {
+ public:
+  explicit FrameEntries(const Dataset& ds) : ds_(ds) {
+    if (!ds.holdsSamples()) reader_ = std::make_unique<FrameIndexReader>(ds.frameIndexPath());
+  }
+  bool next(FrameIndexEntry* e) {
+    if (reader_) return reader_->next(e);
+    if (next_ == ds_.frameCount()) return false;
+    *e = ds_.frameIndex(next_++);
+    return true;
+  }
+
+ private:
+  const Dataset& ds_;
+  std::unique_ptr<FrameIndexReader> reader_;
+  std::size_t next_ = 0;
+};
+
 template <class ReadFrame>
 double feed(const Dataset& ds, const ReadFrame& read_frame, Estimator& estimator, const FeedOptions& options) {
   ImuSource imu(ds);
@@ -60,9 +79,7 @@ double feed(const Dataset& ds, const ReadFrame& read_frame, Estimator& estimator
   const double t0 = imu.peek().t;
   const double t_stop = options.duration > 0.0 ? t0 + options.duration : std::numeric_limits<double>::infinity();
   // For the progress lines only: where the data ends.
-  const double t_last = std::min(t_stop, ds.holdsSamples()       ? ds.imu().back().t
-                                         : ds.frameCount() > 0 ? ds.frameIndex(ds.frameCount() - 1).timestamp
-                                                               : t0);
+  const double t_last = std::min(t_stop, ds.holdsSamples() ? ds.imu().back().t : ds.lastFrameTimestamp());
   const auto stopped = [&] { return options.stop && options.stop(); };
   bool fed_any = false;
   double last_fed = t0;
@@ -73,10 +90,12 @@ double feed(const Dataset& ds, const ReadFrame& read_frame, Estimator& estimator
     imu.pop();
   };
   int last_decile = -1;
-  for (std::size_t i = 0; i < ds.frameCount(); ++i) {
-    const double ts = ds.frameIndex(i).timestamp;
+  FrameEntries entries(ds);
+  for (FrameIndexEntry entry; entries.next(&entry);) {
+    const std::size_t i = static_cast<std::size_t>(entry.index);
+    const double ts = entry.timestamp;
     if (ts > t_stop || stopped()) break;
-    const LidarFrame& frame = read_frame(i);
+    const LidarFrame& frame = read_frame(entry);
     double t_end = frame.timestamp;
     for (const LidarPoint& p : frame.points) t_end = std::max(t_end, frame.timestamp + p.time_offset);
     while (imu.has() && imu.peek().t <= t_end && imu.peek().t <= t_stop) feedImu();
@@ -104,7 +123,7 @@ double feed(const Dataset& ds, const ReadFrame& read_frame, Estimator& estimator
 double feedDataset(const Dataset& ds, Estimator& estimator, const FeedOptions& options) {
   LidarFrame frame;
   return feed(
-      ds, [&](std::size_t i) -> const LidarFrame& { return frame = ds.readFrame(i); }, estimator, options);
+      ds, [&](const FrameIndexEntry& e) -> const LidarFrame& { return frame = ds.readFrame(e); }, estimator, options);
 }
 
 double feedDataset(const Dataset& ds, const std::vector<LidarFrame>& frames, Estimator& estimator,
@@ -114,7 +133,8 @@ double feedDataset(const Dataset& ds, const std::vector<LidarFrame>& frames, Est
                                 std::to_string(ds.frameCount()) + " in the index");
   }
   return feed(
-      ds, [&](std::size_t i) -> const LidarFrame& { return frames[i]; }, estimator, options);
+      ds, [&](const FrameIndexEntry& e) -> const LidarFrame& { return frames[static_cast<std::size_t>(e.index)]; },
+      estimator, options);
 }
 
 }  // namespace balins::dataset

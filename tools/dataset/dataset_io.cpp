@@ -396,41 +396,51 @@ void writeFrameIndex(const std::string& path, const std::vector<FrameIndexEntry>
   closeOut(out, path);
 }
 
-// Line by line, not through readLines: a long sequence's index has tens of
-// thousands of lines, whose copies would stay in the process's memory.
-std::vector<FrameIndexEntry> readFrameIndex(const std::string& path) {
-  std::ifstream in = openIn(path, "the frame index");
-  std::string text;
-  const auto nextLine = [&] {
-    if (!std::getline(in, text)) return false;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    return true;
-  };
-  if (!nextLine() || text != "index,timestamp_s,file,points") {
+FrameIndexReader::FrameIndexReader(const std::string& path) : path_(path), in_(openIn(path, "the frame index")) {
+  if (!nextLine() || text_ != "index,timestamp_s,file,points") {
     fail(path, 1, "expected the header 'index,timestamp_s,file,points'");
   }
-  std::vector<FrameIndexEntry> out;
-  for (std::size_t ln = 2; nextLine(); ++ln) {
-    if (text.empty() && in.peek() == std::char_traits<char>::eof()) break;
-    const auto f = splitCsv(text);
-    if (f.size() != 4) fail(path, ln, "expected 4 comma-separated values, found " + std::to_string(f.size()));
-    FrameIndexEntry e;
-    e.index = static_cast<int>(parseInteger(f[0], path, ln, "index"));
-    e.timestamp = parseNumber(f[1], path, ln, "timestamp_s");
-    e.file = f[2];
-    const long long n = parseInteger(f[3], path, ln, "points");
-    if (n < 0) fail(path, ln, "negative point count");
-    e.points = static_cast<std::size_t>(n);
-    if (e.index != static_cast<int>(out.size())) {
-      fail(path, ln, "frame index " + std::to_string(e.index) + ", expected " + std::to_string(out.size()));
-    }
-    if (e.file.empty() || e.file.find('/') != std::string::npos) fail(path, ln, "file '" + e.file + "' must be a plain name");
-    if (!out.empty() && !(e.timestamp > out.back().timestamp)) {
-      fail(path, ln, "timestamp " + formatDouble(e.timestamp) + " is not after the previous frame's (" +
-                         formatDouble(out.back().timestamp) + ")");
-    }
-    out.push_back(e);
+}
+
+bool FrameIndexReader::nextLine() {
+  if (!std::getline(in_, text_)) return false;
+  ++line_;
+  if (!text_.empty() && text_.back() == '\r') text_.pop_back();
+  return true;
+}
+
+bool FrameIndexReader::next(FrameIndexEntry* entry) {
+  if (!nextLine()) return false;
+  const std::size_t ln = line_;
+  if (text_.empty() && in_.peek() == std::char_traits<char>::eof()) return false;  // a trailing newline
+  const auto f = splitCsv(text_);
+  if (f.size() != 4) fail(path_, ln, "expected 4 comma-separated values, found " + std::to_string(f.size()));
+  FrameIndexEntry e;
+  e.index = static_cast<int>(parseInteger(f[0], path_, ln, "index"));
+  e.timestamp = parseNumber(f[1], path_, ln, "timestamp_s");
+  e.file = f[2];
+  const long long n = parseInteger(f[3], path_, ln, "points");
+  if (n < 0) fail(path_, ln, "negative point count");
+  e.points = static_cast<std::size_t>(n);
+  if (e.index != static_cast<int>(count_)) {
+    fail(path_, ln, "frame index " + std::to_string(e.index) + ", expected " + std::to_string(count_));
   }
+  if (e.file.empty() || e.file.find('/') != std::string::npos) fail(path_, ln, "file '" + e.file + "' must be a plain name");
+  if (count_ > 0 && !(e.timestamp > previous_timestamp_)) {
+    fail(path_, ln, "timestamp " + formatDouble(e.timestamp) + " is not after the previous frame's (" +
+                        formatDouble(previous_timestamp_) + ")");
+  }
+  ++count_;
+  previous_timestamp_ = e.timestamp;
+  *entry = std::move(e);
+  return true;
+}
+
+std::vector<FrameIndexEntry> readFrameIndex(const std::string& path) {
+  FrameIndexReader reader(path);
+  std::vector<FrameIndexEntry> out;
+  FrameIndexEntry e;
+  while (reader.next(&e)) out.push_back(e);
   out.shrink_to_fit();
   return out;
 }

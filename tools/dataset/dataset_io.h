@@ -73,6 +73,23 @@ LidarFrame readPlyFrame(const std::string& path, int* frame_index = nullptr);
 void writeFrameIndex(const std::string& path, const std::vector<FrameIndexEntry>& entries);
 std::vector<FrameIndexEntry> readFrameIndex(const std::string& path);
 
+// The same one entry at a time (a long sequence's index need not be held).
+// The constructor checks the header; next() throws DatasetError (path:line).
+class FrameIndexReader {
+ public:
+  explicit FrameIndexReader(const std::string& path);
+  bool next(FrameIndexEntry* entry);  // false at the end of the file
+
+ private:
+  bool nextLine();
+  std::string path_;
+  std::ifstream in_;
+  std::string text_;
+  std::size_t line_ = 0;
+  std::size_t count_ = 0;
+  double previous_timestamp_ = 0.0;
+};
+
 // ---- sensors.yaml / truth.yaml
 void writeSensorsYaml(const std::string& path, const DatasetSensors& sensors);
 DatasetSensors readSensorsYaml(const std::string& path);  // strict (core/config reader)
