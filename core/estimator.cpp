@@ -177,6 +177,7 @@ struct Estimator::Impl {
   bool has_latest_pose = false;
   EstimatorStatistics stats;
   std::vector<KeyframeTiming> timings;
+  std::function<void(const KeyframeTiming&)> timing_callback;
 
   // ---------------------------------------------------------------- outputs
   void emit(EventKind kind, double t, const std::string& message) { events.emit(EstimatorEvent{kind, t, message}); }
@@ -551,7 +552,11 @@ struct Estimator::Impl {
     stats.time_keyframe += timing.total;
     stats.time_state_estimation += timing.association + timing.first_solve + timing.outlier_culling +
                                    timing.second_solve + timing.marginalization;
-    timings.push_back(timing);
+    if (timing_callback) {
+      timing_callback(timing);
+    } else {
+      timings.push_back(timing);
+    }
   }
 
   // The solve's figures into the keyframe's timing; its events out.
@@ -622,6 +627,9 @@ void Estimator::setCalibrationCallback(std::function<void(const CalibrationEstim
 }
 void Estimator::setEventCallback(std::function<void(const EstimatorEvent&)> callback) {
   impl_->events.setCallback(std::move(callback));
+}
+void Estimator::setKeyframeTimingCallback(std::function<void(const KeyframeTiming&)> callback) {
+  impl_->timing_callback = std::move(callback);
 }
 
 std::vector<RealtimePose> Estimator::takeRealtimePoses() { return impl_->realtime.take(); }

@@ -96,6 +96,10 @@ class Estimator {
   void setKeyframeCallback(std::function<void(const KeyframeEstimate&)> callback);
   void setCalibrationCallback(std::function<void(const CalibrationEstimate&)> callback);
   void setEventCallback(std::function<void(const EstimatorEvent&)> callback);
+  // Each keyframe's timing, once its step is done. While it is set the
+  // timings are not kept for keyframeTimings() (on a long run that history
+  // grows with the run).
+  void setKeyframeTimingCallback(std::function<void(const KeyframeTiming&)> callback);
 
   // Poll interface (used when the matching callback is not set).
   std::vector<RealtimePose> takeRealtimePoses();
@@ -112,7 +116,7 @@ class Estimator {
   CalibrationEstimate calibration() const;
   const EstimatorOptions& options() const;
   const EstimatorStatistics& statistics() const;
-  // One entry per keyframe, in order.
+  // One entry per keyframe, in order (none while a timing callback is set).
   const std::vector<KeyframeTiming>& keyframeTimings() const;
 
  private:

@@ -47,19 +47,16 @@ TEST_CASE("LineFile: whole lines, visible before the file is closed; atomic whol
   CHECK_THROWS_WITH(cli::LineFile(dir + "/no_such_dir/x.txt"), Catch::Contains("no_such_dir/x.txt"));
 }
 
-TEST_CASE("ResultStreams: trajectories and timings streamed, each timing once", "[cli]") {
+TEST_CASE("ResultStreams: trajectories and timings streamed", "[cli]") {
   const std::string dir = folder("streams_trajectories");
   cli::ResultStreams s(dir, 7.0);
   s.writeRealtime(poseAt(1.0));
   s.writeRealtime(poseAt(1.005));
-  std::vector<KeyframeTiming> timings(2);
-  timings[0].keyframe = 0;
-  timings[1].keyframe = 1;
-  s.writeNewTimings(timings);
-  s.writeNewTimings(timings);  // nothing new
-  timings.emplace_back();
-  timings.back().keyframe = 2;
-  s.writeNewTimings(timings);
+  for (int k = 0; k < 3; ++k) {
+    KeyframeTiming timing;
+    timing.keyframe = k;
+    s.writeTiming(timing);
+  }
   const eval::Trajectory rt = eval::readTumTrajectory(dir + "/trajectory_realtime.txt");
   REQUIRE(rt.size() == 2);
   CHECK(rt[1].t == 1.005);

@@ -160,27 +160,15 @@ std::string biasSummary(const Estimator& estimator, const KeyframeEstimate& last
   return os.str();
 }
 
-// LM iterations (both steps) per window solve.
-double iterationsPerWindow(const std::vector<KeyframeTiming>& timings) {
-  double sum = 0.0;
-  int solved = 0;
-  for (const KeyframeTiming& k : timings) {
-    if (k.first_termination == TerminationReason::kNotRun && k.second_termination == TerminationReason::kNotRun) continue;
-    sum += k.first_iterations + k.second_iterations;
-    ++solved;
-  }
-  return solved > 0 ? sum / solved : std::nan("");
-}
-
 // The share of window solves that ended on a tolerance before their
 // iteration caps; a capped window has not converged (see timings.csv).
 double convergedFraction(const EstimatorStatistics& st) {
   return st.solved_windows > 0 ? static_cast<double>(st.converged_windows) / st.solved_windows : std::nan("");
 }
 
-std::string convergenceSummary(const EstimatorStatistics& st, const std::vector<KeyframeTiming>& timings) {
+std::string convergenceSummary(const EstimatorStatistics& st, double iterations_per_window) {
   std::ostringstream os;
-  os << std::fixed << std::setprecision(1) << iterationsPerWindow(timings) << " LM iterations per window; "
+  os << std::fixed << std::setprecision(1) << iterations_per_window << " LM iterations per window; "
      << st.converged_windows << " of " << st.solved_windows
      << " windows converged before their iteration caps (" << 100.0 * convergedFraction(st) << " %); the first step"
      << " (before the outlier culling) in " << st.first_step_converged_windows;
@@ -329,7 +317,7 @@ int runRun(int argc, char** argv) {
           << lidar_rate << " Hz)\nwindows          " << st.degenerate_windows << " degenerate, "
           << st.few_constraint_windows << " with too few LiDAR constraints, " << st.rejected_solves
           << " rejected solves, " << st.time_delay_resets << " t_d resets\n"
-          << "convergence      " << convergenceSummary(st, estimator.keyframeTimings()) << "\n";
+          << "convergence      " << convergenceSummary(st, recorder.iterationsPerWindow()) << "\n";
   const CalibrationEstimate cal = estimator.calibration();
   summary << std::setprecision(5) << "extrinsic        p_b_r [" << cal.p_b_r.transpose() << "] m, q_wxyz ["
           << cal.q_b_r.w() << " " << cal.q_b_r.x() << " " << cal.q_b_r.y() << " " << cal.q_b_r.z()
@@ -383,7 +371,7 @@ int runRun(int argc, char** argv) {
       << st.degenerate_windows << ",\n  \"rejected_solves\": " << st.rejected_solves
       << ",\n  \"solved_windows\": " << st.solved_windows << ",\n  \"converged_windows\": " << st.converged_windows
       << ",\n  \"windows_converged_fraction\": " << jsonNumber(convergedFraction(st))
-      << ",\n  \"lm_iterations_per_window\": " << jsonNumber(iterationsPerWindow(estimator.keyframeTimings()))
+      << ",\n  \"lm_iterations_per_window\": " << jsonNumber(recorder.iterationsPerWindow())
       << cpuTimeJson(estimator_cpu.seconds, duration, lidar_rate, st.keyframes, options.optimization.num_threads) << alignment_json
       << "\n}\n";
   writeFileAtomically(dir + "run.json", run.str());

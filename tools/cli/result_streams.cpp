@@ -89,9 +89,7 @@ void ResultStreams::writeKeyframe(const KeyframeEstimate& k) {
 
 void ResultStreams::writeCalibration(const CalibrationEstimate& c) { calibration_.writeLine(calibrationLine(c)); }
 
-void ResultStreams::writeNewTimings(const std::vector<KeyframeTiming>& timings) {
-  for (; timings_written_ < timings.size(); ++timings_written_) timings_.writeLine(timingLine(timings[timings_written_]));
-}
+void ResultStreams::writeTiming(const KeyframeTiming& timing) { timings_.writeLine(timingLine(timing)); }
 
 void ResultStreams::writeEvent(const EstimatorEvent& event) {
   if (event.t < last_event_time_) {

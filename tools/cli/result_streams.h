@@ -4,10 +4,8 @@
 //
 // Every line is written (LineFile: one write() per line) when the estimator
 // produces it, so the files are complete up to the last output whatever
-// ends the run. Two orderings need care:
-//   - timings.csv: the estimator appends a KeyframeTiming after the
-//     keyframe's other outputs; writeNewTimings() is called on every output
-//     and writes the entries not written yet;
+// ends the run (timings.csv gets each keyframe's line when its step is
+// done, after its other outputs). One ordering needs care:
 //   - events.txt is in time order, but the estimator reports some events
 //     late (a LiDAR frame dropped when the IMU buffer no longer covers it,
 //     the initialization dated to the end of the still period). An event is
@@ -39,7 +37,7 @@ class ResultStreams {
   void writeRealtime(const RealtimePose& pose);
   void writeKeyframe(const KeyframeEstimate& keyframe);
   void writeCalibration(const CalibrationEstimate& calibration);
-  void writeNewTimings(const std::vector<KeyframeTiming>& timings);
+  void writeTiming(const KeyframeTiming& timing);
   void writeEvent(const EstimatorEvent& event);
   // Writes the events still held; events.txt is then in time order.
   void close();
@@ -53,7 +51,6 @@ class ResultStreams {
 
   std::string events_path_;
   LineFile realtime_, keyframes_, calibration_, timings_, events_;
-  std::size_t timings_written_ = 0;
   double event_horizon_;
   double newest_time_;
   double last_event_time_;

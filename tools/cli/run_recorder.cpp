@@ -10,29 +10,28 @@ RunRecorder::RunRecorder(const std::string& dir, const EstimatorOptions& options
     : streams_(dir, eventHorizon(options)), quiet_(quiet) {}
 
 void RunRecorder::attach(Estimator& e) {
-  estimator_ = &e;
-  // A keyframe's timing is appended after its other outputs: every callback
-  // writes the timings that appeared since the last one.
   e.setRealtimeCallback([this](const RealtimePose& p) {
-    streams_.writeNewTimings(estimator_->keyframeTimings());
     streams_.writeRealtime(p);
     ++realtime_count_;
   });
   e.setKeyframeCallback([this](const KeyframeEstimate& k) {
-    streams_.writeNewTimings(estimator_->keyframeTimings());
     streams_.writeKeyframe(k);
     ++keyframe_count_;
     last_keyframe_ = k;
   });
   e.setCalibrationCallback([this](const CalibrationEstimate& c) {
-    streams_.writeNewTimings(estimator_->keyframeTimings());
     streams_.writeCalibration(c);
   });
   e.setEventCallback([this](const EstimatorEvent& ev) { onEvent(ev); });
+  e.setKeyframeTimingCallback([this](const KeyframeTiming& t) {
+    streams_.writeTiming(t);
+    if (t.first_termination == TerminationReason::kNotRun && t.second_termination == TerminationReason::kNotRun) return;
+    lm_iterations_ += t.first_iterations + t.second_iterations;
+    ++solved_windows_;
+  });
 }
 
 void RunRecorder::onEvent(const EstimatorEvent& ev) {
-  streams_.writeNewTimings(estimator_->keyframeTimings());
   streams_.writeEvent(ev);
   last_event_ = ResultStreams::eventLine(ev);
   // Dropped frames and initialization progress can come by the thousand.
@@ -41,9 +40,6 @@ void RunRecorder::onEvent(const EstimatorEvent& ev) {
   std::fprintf(stderr, "  %s\n", last_event_.c_str());
 }
 
-void RunRecorder::close() {
-  if (estimator_) streams_.writeNewTimings(estimator_->keyframeTimings());
-  streams_.close();
-}
+void RunRecorder::close() { streams_.close(); }
 
 }  // namespace balins::cli

@@ -4,6 +4,7 @@
 // at the end read the files (tools/eval/streamed_evaluation.h).
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -19,10 +20,14 @@ class RunRecorder {
   // Sets every output callback of the estimator, which must outlive this
   // recorder's use (callbacks run inside the estimator's calls).
   void attach(Estimator& estimator);
-  // After the estimator's finish(): the last timings and held events.
+  // After the estimator's finish(): the held events.
   void close();
 
   std::size_t realtimeCount() const { return realtime_count_; }
+  // LM iterations (both steps) per window solve; NaN before the first.
+  double iterationsPerWindow() const {
+    return solved_windows_ > 0 ? double(lm_iterations_) / solved_windows_ : std::nan("");
+  }
   std::size_t keyframeCount() const { return keyframe_count_; }
   const KeyframeEstimate& lastKeyframe() const { return last_keyframe_; }
   // The last event line ("" when none): the reason an initialization failed.
@@ -32,8 +37,9 @@ class RunRecorder {
   void onEvent(const EstimatorEvent& event);
 
   ResultStreams streams_;
-  const Estimator* estimator_ = nullptr;
   std::size_t realtime_count_ = 0, keyframe_count_ = 0;
+  long long lm_iterations_ = 0;
+  int solved_windows_ = 0;
   KeyframeEstimate last_keyframe_;
   std::string last_event_;
   int printed_routine_events_ = 0;
