@@ -1,5 +1,6 @@
 // The Estimator's public API without files: options errors, input errors,
 // initialization that cannot finish, IMU-only operation, no NaN out.
+#include <algorithm>
 #include <cmath>
 
 #include <catch2/catch.hpp>
@@ -64,8 +65,13 @@ TEST_CASE("bad IMU input raises errors naming the times; frames out of order are
   ImuSample nan_sample = stillSample(0.01);
   nan_sample.gyro.x() = std::nan("");
   CHECK_THROWS_AS(e.addImu(nan_sample), ImuDataError);
-  CHECK_THROWS_AS(e.addImu(stillSample(1.0)), ImuDataError);  // gap > imu_max_bridged_gap (0.5 s)
-  e.takeEvents();
+  // A gap beyond imu_max_bridged_gap (0.5 s) is no error: before the
+  // initialization the still detection starts again.
+  e.addImu(stillSample(1.0));
+  const std::vector<EstimatorEvent> gap_events = e.takeEvents();
+  CHECK(std::count_if(gap_events.begin(), gap_events.end(), [](const EstimatorEvent& ev) {
+          return ev.kind == EventKind::kImuGap && ev.message.find("starts again") != std::string::npos;
+        }) == 1);
   LidarFrame f;
   f.timestamp = 0.1;
   f.points.push_back(LidarPoint{});
