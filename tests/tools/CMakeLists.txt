@@ -7,6 +7,7 @@ if(TARGET balins_eval)
       test_eval_tum.cpp
       test_eval_alignment.cpp
       test_eval_metrics.cpp
+      test_eval_streamed.cpp
       test_eval_plots.cpp
       test_eval_json.cpp
       test_eval_result_folder.cpp
@@ -54,10 +55,10 @@ if(TARGET balins_sim)
       test_sim_simulate.cpp
     LIBS balins_sim)
 endif()
-if(TARGET balins_dataset)
+if(TARGET balins_dataset_feed)
   balins_add_test(test_dataset
     SOURCES test_dataset_io.cpp
-    LIBS balins_dataset)
+    LIBS balins_dataset_feed)
 endif()
 
 # The result files of `balins run` (tools/cli): streamed lines, event order;

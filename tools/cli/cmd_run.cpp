@@ -32,6 +32,7 @@
 #include "tools/dataset/dataset_feed.h"
 #include "tools/eval/json_value.h"
 #include "tools/eval/metrics_report.h"
+#include "tools/eval/streamed_evaluation.h"
 #include "tools/eval/trajectory_metrics.h"
 #include "tools/eval/tum_trajectory.h"
 
@@ -163,27 +164,15 @@ std::string biasSummary(const Estimator& estimator, const KeyframeEstimate& last
   return os.str();
 }
 
-// LM iterations (both steps) per window solve.
-double iterationsPerWindow(const std::vector<KeyframeTiming>& timings) {
-  double sum = 0.0;
-  int solved = 0;
-  for (const KeyframeTiming& k : timings) {
-    if (k.first_termination == TerminationReason::kNotRun && k.second_termination == TerminationReason::kNotRun) continue;
-    sum += k.first_iterations + k.second_iterations;
-    ++solved;
-  }
-  return solved > 0 ? sum / solved : std::nan("");
-}
-
 // The share of window solves that ended on a tolerance before their
 // iteration caps; a capped window has not converged (see timings.csv).
 double convergedFraction(const EstimatorStatistics& st) {
   return st.solved_windows > 0 ? static_cast<double>(st.converged_windows) / st.solved_windows : std::nan("");
 }
 
-std::string convergenceSummary(const EstimatorStatistics& st, const std::vector<KeyframeTiming>& timings) {
+std::string convergenceSummary(const EstimatorStatistics& st, double iterations_per_window) {
   std::ostringstream os;
-  os << std::fixed << std::setprecision(1) << iterationsPerWindow(timings) << " LM iterations per window; "
+  os << std::fixed << std::setprecision(1) << iterations_per_window << " LM iterations per window; "
      << st.converged_windows << " of " << st.solved_windows
      << " windows converged before their iteration caps (" << 100.0 * convergedFraction(st) << " %); the first step"
      << " (before the outlier culling) in " << st.first_step_converged_windows;
@@ -258,7 +247,9 @@ int runRun(int argc, char** argv) {
   config::SensorSetup setup;
   bool has_dataset = false;
   if (!is_bag) {
-    ds = dataset::Dataset::open(args.input);
+    dataset::DatasetReadOptions read;
+    read.hold_samples = false;  // read as fed: a long run holds no per-sample data
+    ds = dataset::Dataset::open(args.input, read);
     has_dataset = true;
     checkFlagsForDataset(args.sensors, ds.sensors().accel_unit);
     dataset::applySensors(ds.sensors(), &options);
@@ -296,11 +287,17 @@ int runRun(int argc, char** argv) {
   if (!args.quiet) feed.progress = [](double fraction, const std::string& line) { progress(false, fraction, line); };
   dataset::CpuStopwatch estimator_cpu;
   feed.estimator_cpu = &estimator_cpu;
+  std::vector<std::string> imu_gaps;
+  feed.warnings = &imu_gaps;
   const double duration =
       is_bag ? feedBag(args.input, setup, {args.duration, args.quiet, stopRequested, &estimator_cpu}, estimator, &warnings)
              : dataset::feedDataset(ds, estimator, feed);
   estimator_cpu.measure([&] { estimator.finish(); });
   recorder.close();
+  for (const std::string& w : imu_gaps) {
+    if (!args.quiet) std::fprintf(stderr, "  WARNING %s\n", w.c_str());
+    warnings.push_back(w);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const double other_load_cores = other_load.otherCores();  // over the same interval as wall
   const bool interrupted = stopRequested();
@@ -327,12 +324,12 @@ int runRun(int argc, char** argv) {
           << lidar_rate << " Hz)\nwindows          " << st.degenerate_windows << " degenerate, "
           << st.few_constraint_windows << " with too few LiDAR constraints, " << st.rejected_solves
           << " rejected solves, " << st.time_delay_resets << " t_d resets\n"
-          << "convergence      " << convergenceSummary(st, estimator.keyframeTimings()) << "\n";
+          << "convergence      " << convergenceSummary(st, recorder.iterationsPerWindow()) << "\n";
   const CalibrationEstimate cal = estimator.calibration();
   summary << std::setprecision(5) << "extrinsic        p_b_r [" << cal.p_b_r.transpose() << "] m, q_wxyz ["
           << cal.q_b_r.w() << " " << cal.q_b_r.x() << " " << cal.q_b_r.y() << " " << cal.q_b_r.z()
           << "]\ntime delay       " << 1e3 * cal.time_delay << " ms\n";
-  if (!recorder.keyframes().empty()) summary << biasSummary(estimator, recorder.lastKeyframe());
+  if (recorder.keyframeCount() > 0) summary << biasSummary(estimator, recorder.lastKeyframe());
   for (const std::string& w : warnings) summary << "WARNING          " << w << "\n";
   double ext_rot_err = std::nan(""), ext_pos_err = std::nan(""), td_err = std::nan("");
   if (has_dataset && ds.hasTruth()) {
@@ -346,15 +343,17 @@ int runRun(int argc, char** argv) {
   std::string metrics_json = "null", keyframe_json = "null";
   double ate = std::nan(""), are = std::nan(""), kf_ate = std::nan(""), kf_are = std::nan("");
   std::string alignment_json = alignmentJson(nullptr);
-  if (has_dataset && ds.hasGroundTruth() && recorder.realtime().size() >= 3) {  // 3: an alignment's minimum
-    const eval::EvaluationResult rt = eval::evaluateTrajectory(ds.groundTruth(), recorder.realtime());
+  if (has_dataset && ds.hasGroundTruth() && recorder.realtimeCount() >= 3) {  // 3: an alignment's minimum
+    const eval::EvaluationResult rt =
+        eval::evaluateTrajectoryFiles(ds.groundTruthPath(), dir + "trajectory_realtime.txt");
     alignment_json = alignmentJson(&rt);
     metrics_json = eval::evaluationToJson(rt);
     writeFileAtomically(dir + "metrics.json", metrics_json);
     ate = rt.ate_m.rmse;
     are = rt.are_deg.rmse;
-    if (recorder.keyframes().size() >= 3) {
-      const eval::EvaluationResult kf = eval::evaluateTrajectory(ds.groundTruth(), recorder.keyframes());
+    if (recorder.keyframeCount() >= 3) {
+      const eval::EvaluationResult kf =
+          eval::evaluateTrajectoryFiles(ds.groundTruthPath(), dir + "trajectory_keyframes.txt");
       keyframe_json = eval::evaluationToJson(kf);
       writeFileAtomically(dir + "metrics_keyframes.json", keyframe_json);
       kf_ate = kf.ate_m.rmse;
@@ -382,7 +381,7 @@ int runRun(int argc, char** argv) {
       << st.degenerate_windows << ",\n  \"rejected_solves\": " << st.rejected_solves
       << ",\n  \"solved_windows\": " << st.solved_windows << ",\n  \"converged_windows\": " << st.converged_windows
       << ",\n  \"windows_converged_fraction\": " << jsonNumber(convergedFraction(st))
-      << ",\n  \"lm_iterations_per_window\": " << jsonNumber(iterationsPerWindow(estimator.keyframeTimings()))
+      << ",\n  \"lm_iterations_per_window\": " << jsonNumber(recorder.iterationsPerWindow())
       << cpuTimeJson(estimator_cpu.seconds, duration, lidar_rate, st.keyframes, options.optimization.num_threads,
                      other_load_cores)
       << alignment_json

@@ -137,46 +137,65 @@ void writeImuCsv(const std::string& path, const std::vector<ImuSample>& samples,
   closeOut(out, path);
 }
 
-std::vector<ImuSample> readImuCsv(const std::string& path, std::string* accel_unit, double max_gap) {
-  const auto lines = readLines(path, "the IMU file");
-  if (lines.empty()) fail(path, 0, "empty file (expected a header line and samples)");
-  if (lines[0] == imuCsvHeader("m/s^2")) {
-    *accel_unit = "m/s^2";
-  } else if (lines[0] == imuCsvHeader("g")) {
-    *accel_unit = "g";
+ImuCsvReader::ImuCsvReader(const std::string& path, double gap_limit)
+    : path_(path), in_(openIn(path, "the IMU file")), gap_limit_(gap_limit) {
+  std::string header;
+  if (!std::getline(in_, header)) fail(path, 0, "empty file (expected a header line and samples)");
+  if (!header.empty() && header.back() == '\r') header.pop_back();
+  line_ = 1;
+  if (header == imuCsvHeader("m/s^2")) {
+    accel_unit_ = "m/s^2";
+  } else if (header == imuCsvHeader("g")) {
+    accel_unit_ = "g";
   } else {
-    fail(path, 1, "unknown header '" + lines[0] + "', expected '" + imuCsvHeader("m/s^2") + "' or '" +
+    fail(path, 1, "unknown header '" + header + "', expected '" + imuCsvHeader("m/s^2") + "' or '" +
                       imuCsvHeader("g") + "'");
   }
+}
+
+bool ImuCsvReader::next(ImuSample* sample) {
   static const char* kCols[7] = {"t", "gx", "gy", "gz", "ax", "ay", "az"};
-  std::vector<ImuSample> samples;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    const std::size_t ln = i + 1;
-    if (lines[i].empty()) {
-      if (i + 1 == lines.size()) break;  // trailing newline
-      fail(path, ln, "empty line");
-    }
-    const auto f = splitCsv(lines[i]);
-    if (f.size() != 7) fail(path, ln, "expected 7 comma-separated values, found " + std::to_string(f.size()));
-    double v[7];
-    for (int k = 0; k < 7; ++k) v[k] = parseNumber(f[k], path, ln, kCols[k]);
-    ImuSample s;
-    s.t = v[0];
-    s.gyro = Eigen::Vector3d(v[1], v[2], v[3]);
-    s.accel = Eigen::Vector3d(v[4], v[5], v[6]);
-    if (!samples.empty()) {
-      const double dt = s.t - samples.back().t;
-      if (!(dt > 0.0)) {
-        fail(path, ln, "timestamp " + formatDouble(s.t) + " is not after the previous one (" +
-                           formatDouble(samples.back().t) + ")");
-      }
-      if (max_gap > 0.0 && dt > max_gap) {
-        fail(path, ln, "gap of " + formatDouble(dt) + " s before this sample (limit " + formatDouble(max_gap) + " s)");
-      }
-    }
-    samples.push_back(s);
+  std::string text;
+  if (!std::getline(in_, text)) {
+    if (count_ == 0) fail(path_, 0, "no IMU samples after the header");
+    return false;
   }
-  if (samples.empty()) fail(path, 0, "no IMU samples after the header");
+  ++line_;
+  if (!text.empty() && text.back() == '\r') text.pop_back();
+  if (text.empty()) {
+    if (in_.peek() == std::char_traits<char>::eof()) return next(sample);  // a trailing newline
+    fail(path_, line_, "empty line");
+  }
+  const auto f = splitCsv(text);
+  if (f.size() != 7) fail(path_, line_, "expected 7 comma-separated values, found " + std::to_string(f.size()));
+  double v[7];
+  for (int k = 0; k < 7; ++k) v[k] = parseNumber(f[k], path_, line_, kCols[k]);
+  ImuSample s;
+  s.t = v[0];
+  s.gyro = Eigen::Vector3d(v[1], v[2], v[3]);
+  s.accel = Eigen::Vector3d(v[4], v[5], v[6]);
+  if (count_ > 0) {
+    const double dt = s.t - previous_t_;
+    if (!(dt > 0.0)) {
+      fail(path_, line_, "timestamp " + formatDouble(s.t) + " is not after the previous one (" +
+                             formatDouble(previous_t_) + ")");
+    }
+    if (gap_limit_ > 0.0 && dt > gap_limit_) gaps_.push_back({line_, s.t, dt});
+  }
+  ++count_;
+  previous_t_ = s.t;
+  *sample = s;
+  return true;
+}
+
+std::vector<ImuSample> readImuCsv(const std::string& path, std::string* accel_unit, double gap_limit,
+                                  std::vector<ImuGap>* gaps) {
+  ImuCsvReader reader(path, gap_limit);
+  *accel_unit = reader.accelUnit();
+  std::vector<ImuSample> samples;
+  ImuSample s;
+  while (reader.next(&s)) samples.push_back(s);
+  if (gaps) *gaps = reader.gaps();
   return samples;
 }
 
@@ -377,34 +396,52 @@ void writeFrameIndex(const std::string& path, const std::vector<FrameIndexEntry>
   closeOut(out, path);
 }
 
-std::vector<FrameIndexEntry> readFrameIndex(const std::string& path) {
-  const auto lines = readLines(path, "the frame index");
-  if (lines.empty() || lines[0] != "index,timestamp_s,file,points") {
+FrameIndexReader::FrameIndexReader(const std::string& path) : path_(path), in_(openIn(path, "the frame index")) {
+  if (!nextLine() || text_ != "index,timestamp_s,file,points") {
     fail(path, 1, "expected the header 'index,timestamp_s,file,points'");
   }
-  std::vector<FrameIndexEntry> out;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    const std::size_t ln = i + 1;
-    if (lines[i].empty() && i + 1 == lines.size()) break;
-    const auto f = splitCsv(lines[i]);
-    if (f.size() != 4) fail(path, ln, "expected 4 comma-separated values, found " + std::to_string(f.size()));
-    FrameIndexEntry e;
-    e.index = static_cast<int>(parseInteger(f[0], path, ln, "index"));
-    e.timestamp = parseNumber(f[1], path, ln, "timestamp_s");
-    e.file = f[2];
-    const long long n = parseInteger(f[3], path, ln, "points");
-    if (n < 0) fail(path, ln, "negative point count");
-    e.points = static_cast<std::size_t>(n);
-    if (e.index != static_cast<int>(out.size())) {
-      fail(path, ln, "frame index " + std::to_string(e.index) + ", expected " + std::to_string(out.size()));
-    }
-    if (e.file.empty() || e.file.find('/') != std::string::npos) fail(path, ln, "file '" + e.file + "' must be a plain name");
-    if (!out.empty() && !(e.timestamp > out.back().timestamp)) {
-      fail(path, ln, "timestamp " + formatDouble(e.timestamp) + " is not after the previous frame's (" +
-                         formatDouble(out.back().timestamp) + ")");
-    }
-    out.push_back(e);
+}
+
+bool FrameIndexReader::nextLine() {
+  if (!std::getline(in_, text_)) return false;
+  ++line_;
+  if (!text_.empty() && text_.back() == '\r') text_.pop_back();
+  return true;
+}
+
+bool FrameIndexReader::next(FrameIndexEntry* entry) {
+  if (!nextLine()) return false;
+  const std::size_t ln = line_;
+  if (text_.empty() && in_.peek() == std::char_traits<char>::eof()) return false;  // a trailing newline
+  const auto f = splitCsv(text_);
+  if (f.size() != 4) fail(path_, ln, "expected 4 comma-separated values, found " + std::to_string(f.size()));
+  FrameIndexEntry e;
+  e.index = static_cast<int>(parseInteger(f[0], path_, ln, "index"));
+  e.timestamp = parseNumber(f[1], path_, ln, "timestamp_s");
+  e.file = f[2];
+  const long long n = parseInteger(f[3], path_, ln, "points");
+  if (n < 0) fail(path_, ln, "negative point count");
+  e.points = static_cast<std::size_t>(n);
+  if (e.index != static_cast<int>(count_)) {
+    fail(path_, ln, "frame index " + std::to_string(e.index) + ", expected " + std::to_string(count_));
   }
+  if (e.file.empty() || e.file.find('/') != std::string::npos) fail(path_, ln, "file '" + e.file + "' must be a plain name");
+  if (count_ > 0 && !(e.timestamp > previous_timestamp_)) {
+    fail(path_, ln, "timestamp " + formatDouble(e.timestamp) + " is not after the previous frame's (" +
+                        formatDouble(previous_timestamp_) + ")");
+  }
+  ++count_;
+  previous_timestamp_ = e.timestamp;
+  *entry = std::move(e);
+  return true;
+}
+
+std::vector<FrameIndexEntry> readFrameIndex(const std::string& path) {
+  FrameIndexReader reader(path);
+  std::vector<FrameIndexEntry> out;
+  FrameIndexEntry e;
+  while (reader.next(&e)) out.push_back(e);
+  out.shrink_to_fit();
   return out;
 }
 
