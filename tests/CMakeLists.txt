@@ -55,8 +55,13 @@ function(balins_add_test target)
   # The tests' own files at -O1 in Release: the libraries they check keep the
   # build's -O3, and -O3 on the Eigen-heavy test files (finite-difference
   # Jacobians of every factor) made them most of the build's compile time.
-  # No test measures its own speed.
-  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  # No test measures its own speed. Under the sanitizers (-O1 for the
+  # libraries) the tests' own files at -O0: their compile CPU falls by 40 %
+  # (test_solver's first unity batch 47 -> 27 s), while the sanitized tests'
+  # summed time grows from 224 to 313 s and their wall time not at all, as
+  # the longest tests spend it in the libraries (docs/measurements.md,
+  # "Where the CI time goes").
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1> $<$<CONFIG:Sanitize>:-O0>)
   target_compile_definitions(${target} PRIVATE
     BALINS_TEST_DATA_DIR="${BALINS_TEST_DATA_DIR}"
     BALINS_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
