@@ -21,6 +21,7 @@ struct DatasetRun {
   CalibrationEstimate calibration;
   std::vector<CalibrationEstimate> calibration_history;  // after every solve
   EstimatorStatistics statistics;
+  std::vector<KeyframeTiming> timings;  // kept by the estimator (no timing callback)
   bool initialized = false;
 };
 
@@ -54,6 +55,7 @@ DatasetRun runDataset(const dataset::Dataset& ds, Tune tune,
   e.finish();
   run.calibration = e.calibration();
   run.statistics = e.statistics();
+  run.timings = e.keyframeTimings();
   run.initialized = e.isInitialized();
   return run;
 }

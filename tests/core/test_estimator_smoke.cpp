@@ -30,30 +30,22 @@ TEST_CASE("estimator smoke: 10 s of quick_campus initializes, makes keyframes, n
   INFO("ATE " << r.ate_m.rmse << " m, ARE " << r.are_deg.rmse << " deg (unaligned)");
   CHECK(r.ate_m.rmse < 0.2);
   CHECK(r.are_deg.rmse < 1.0);
-}
 
-TEST_CASE("estimator smoke: with a timing callback each keyframe's timing goes to it, none is kept",
-          "[core][e2e]") {
-  const std::string dir = test::simulateSequence("quick_campus", 10.0, std::string(BALINS_TEST_TMP_DIR) + "/smoke10_timings");
-  const dataset::Dataset ds = dataset::Dataset::open(dir);
-  const auto runWith = [&](bool callback) {
+  SECTION("with a timing callback each keyframe's timing goes to it, none is kept") {
     EstimatorOptions o;
     dataset::applySensors(ds.sensors(), &o);
     Estimator e(o);
-    std::vector<KeyframeTiming> got;
-    if (callback) e.setKeyframeTimingCallback([&](const KeyframeTiming& t) { got.push_back(t); });
+    std::vector<KeyframeTiming> sent;
+    e.setKeyframeTimingCallback([&](const KeyframeTiming& t) { sent.push_back(t); });
     dataset::feedDataset(ds, e);
     e.finish();
-    if (!callback) got = e.keyframeTimings();
-    CHECK(e.keyframeTimings().size() == (callback ? 0u : static_cast<std::size_t>(e.statistics().keyframes)));
-    return got;
-  };
-  const std::vector<KeyframeTiming> kept = runWith(false), sent = runWith(true);
-  REQUIRE(kept.size() >= 3);
-  REQUIRE(sent.size() == kept.size());
-  for (std::size_t k = 0; k < kept.size(); ++k) {
-    CHECK(sent[k].keyframe == kept[k].keyframe);
-    CHECK(sent[k].first_iterations == kept[k].first_iterations);
+    CHECK(e.keyframeTimings().empty());
+    REQUIRE(run.timings.size() == static_cast<std::size_t>(run.statistics.keyframes));
+    REQUIRE(sent.size() == run.timings.size());
+    for (std::size_t k = 0; k < sent.size(); ++k) {
+      CHECK(sent[k].keyframe == run.timings[k].keyframe);
+      CHECK(sent[k].first_iterations == run.timings[k].first_iterations);
+    }
   }
 }
 

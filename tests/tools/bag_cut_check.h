@@ -343,6 +343,16 @@ void checkCompressedCuts(const std::string& source, std::size_t random_cuts, std
 // lz4 bag: cut at every chunk's end, at each message's needed length and one
 // byte short of it, and at random offsets: exactly the messages whose
 // decoding the bytes before the cut hold (Layout::messages' end).
+// Every 7th message's end (and the byte before it) is a cut; under
+// AddressSanitizer, where each cut's decode costs ~13x, every 49th: the
+// sanitizer pass is there for memory errors of the partial decoder, the
+// Release pass for the coverage of positions.
+#ifdef __SANITIZE_ADDRESS__
+constexpr std::size_t kLz4MessageCutStride = 49;
+#else
+constexpr std::size_t kLz4MessageCutStride = 7;
+#endif
+
 void checkLz4Cuts(const std::string& source, std::size_t random_cuts, std::uint64_t seed) {
   const std::vector<std::uint8_t> bytes = readFileBytes(source);
   const Layout layout = walk(bytes);
@@ -350,7 +360,7 @@ void checkLz4Cuts(const std::string& source, std::size_t random_cuts, std::uint6
   checkReads(source, expectedBefore(layout, bytes.size()));
   std::vector<std::uint64_t> cuts = randomInside(bytes, random_cuts, seed);
   for (const auto& chunk : layout.chunks) cuts.push_back(chunk.second);
-  for (std::size_t i = 0; i < layout.messages.size(); i += 7) {
+  for (std::size_t i = 0; i < layout.messages.size(); i += kLz4MessageCutStride) {
     cuts.push_back(layout.messages[i].end);
     cuts.push_back(layout.messages[i].end - 1);
   }

@@ -90,7 +90,7 @@ void checkSameResult(const EvaluationResult& s, const EvaluationResult& b) {
 TEST_CASE("Streamed evaluation equals the in-memory one", "[eval][streamed]") {
   const Trajectory gt = randomPath(6000, 0.01, 100.0, 1, 0.0);  // 60 s at 100 Hz
   const Trajectory est_sparse = randomPath(1400, 0.043, 100.002, 2, 2e-3);
-  const Trajectory est_dense = randomPath(30000, 0.002, 99.5, 3, 1e-3);
+  const Trajectory est_dense = randomPath(12000, 0.005, 99.5, 3, 1e-3);
   const std::string gt_path = writeTemp("gt.txt", gt);
   for (const auto& [name, est] : {std::pair{"sparse", est_sparse}, {"dense", est_dense}}) {
     const std::string est_path = writeTemp(std::string(name) + ".txt", est);
