@@ -156,20 +156,21 @@ LidarConstraints WindowSolver::associate(SlidingWindow& window, WindowSolveOutco
     constraints = LidarConstraints();
   } else if (f.degeneracy_eigen_ratio > 0.0) {
     const Eigen::Matrix<double, 6, 6> information = newestPoseInformation(constraints);
-    if (f.project_degenerate_directions) {
-      const Eigen::MatrixXd directions = degeneratePositionDirections(information, f.degeneracy_eigen_ratio);
-      if (directions.cols() > 0) projectOut(directions, keyframes, &constraints);
-    }
+    const Eigen::MatrixXd directions = f.project_degenerate_directions
+                                           ? degeneratePositionDirections(information, f.degeneracy_eigen_ratio)
+                                           : Eigen::MatrixXd(3, 0);
     const Eigen::Vector2d ratios = degeneracyRatios(information);
     if (ratios.minCoeff() < f.degeneracy_eigen_ratio) {
+      // The floor of the factors as built: projected ones lose the direction it is about.
       outcome->events.push_back({EventKind::kDegenerate, newest.t,
                                  keyframeLabel(newest) + "LiDAR information of the newest pose is degenerate " +
                                      "(eigenvalue ratio position " + fmt(ratios[0], 6) + ", attitude " +
                                      fmt(ratios[1], 6) + noiseFloorNote(information, constraints) + "): " +
-                                     (f.project_degenerate_directions
+                                     (directions.cols() > 0
                                           ? "its LiDAR information along the weak position direction is removed, which rests on the IMU"
                                           : "solved as it is")});
     }
+    if (directions.cols() > 0) projectOut(directions, keyframes, &constraints);
   }
   return constraints;
 }
