@@ -246,6 +246,30 @@ inline void checkTimings(const std::vector<std::map<std::string, double>>& rows)
   }
 }
 
+// states_keyframes.csv: the keyframe trajectory's lines, with a velocity
+// that is the truth's (its central difference over one IMU interval; bound
+// 0.3 m/s: far above a working estimate's cm/s, below what a velocity in b
+// instead of w shows once the heading has turned by 15 deg at 1.2 m/s) and
+// biases within the IMU presets' turn-on ranges (0.1 rad/s, 1 m/s^2).
+inline void checkStates(const std::vector<std::map<std::string, double>>& rows, const std::string& keyframes_path,
+                        const TruthPoses& truth) {
+  const std::vector<std::string> lines = readLines(keyframes_path);
+  REQUIRE(rows.size() + 1 == lines.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::map<std::string, double>& r = rows[k];
+    const std::vector<double> tum = tumNumbers(lines[k + 1], keyframes_path);
+    INFO("states_keyframes.csv row " << k + 1 << " against " << lines[k + 1]);
+    const char* pose_columns[] = {"t", "px", "py", "pz", "qx", "qy", "qz", "qw"};
+    for (int c = 0; c < 8; ++c) CHECK(r.at(pose_columns[c]) == tum[static_cast<std::size_t>(c)]);
+    const long i = truth.nearest(r.at("t"));
+    REQUIRE((i > 0 && i + 1 < static_cast<long>(truth.t.size())));
+    const Eigen::Vector3d v_true = (truth.p[i + 1] - truth.p[i - 1]) / (truth.t[i + 1] - truth.t[i - 1]);
+    CHECK((Eigen::Vector3d(r.at("vx"), r.at("vy"), r.at("vz")) - v_true).norm() < 0.3);
+    CHECK(Eigen::Vector3d(r.at("bgx"), r.at("bgy"), r.at("bgz")).norm() < 0.1);
+    CHECK(Eigen::Vector3d(r.at("bax"), r.at("bay"), r.at("baz")).norm() < 1.0);
+  }
+}
+
 // events.txt: header, time order, kinds from the page, t with 6 decimals.
 inline void checkEvents(const std::string& path, const std::string& doc) {
   const std::string section = documentSection(doc, "### events.txt");
@@ -306,6 +330,8 @@ inline void checkDocumentedResultFolder(const std::string& dir, const std::strin
   CHECK(tum_header == "# t tx ty tz qx qy qz qw");
   checkTrajectoryFile(dir + "/trajectory_realtime.txt", tum_header, truth);
   checkTrajectoryFile(dir + "/trajectory_keyframes.txt", tum_header, truth);
+  checkStates(checkCsvFile(dir + "/states_keyframes.csv", documentSection(doc, "### states_keyframes.csv"), truth),
+              dir + "/trajectory_keyframes.txt", truth);
   checkCalibration(checkCsvFile(dir + "/calibration.csv", documentSection(doc, "### calibration.csv"), truth));
   checkTimings(checkCsvFile(dir + "/timings.csv", documentSection(doc, "### timings.csv"), truth));
   checkEvents(dir + "/events.txt", doc);

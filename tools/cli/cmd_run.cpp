@@ -57,6 +57,7 @@ const char* kRunUsage =
     "\n"
     "RESULT_DIR receives: config.yaml (resolved options), trajectory_realtime.txt (TUM, IMU rate,\n"
     "the causal INS output), trajectory_keyframes.txt (TUM, states leaving the window),\n"
+    "states_keyframes.csv (the same keyframes with velocity and biases),\n"
     "calibration.csv (extrinsic and t_d after every solve), timings.csv (per keyframe),\n"
     "events.txt, summary.txt, run.json, and with groundtruth.txt metrics.json (ATE/ARE of the\n"
     "real-time trajectory, format balins-eval/1) and metrics_keyframes.json (docs/result_folder.md).\n"

@@ -23,6 +23,23 @@ constexpr const char* kTimingsHeader =
     "marginalization_s,total_s,first_iterations,second_iterations,lidar_factors,culled_factors,"
     "first_termination,second_termination,held_calibration_directions";
 constexpr const char* kEventsHeader = "# t kind message";
+// The columns of the groundtruth_states.csv balins simulate writes, so that
+// the two compare column by column.
+constexpr const char* kStatesHeader = "t,px,py,pz,qx,qy,qz,qw,vx,vy,vz,bgx,bgy,bgz,bax,bay,baz";
+
+std::string statesLine(const KeyframeEstimate& k) {
+  std::ostringstream os;
+  os << std::setprecision(17) << k.t;
+  const auto put = [&os](const auto& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) os << "," << v[i];
+  };
+  put(k.p_w_b);
+  put(k.q_w_b.coeffs());  // x, y, z, w
+  put(k.v_w);
+  put(k.bg);
+  put(k.ba);
+  return os.str();
+}
 
 std::string calibrationLine(const CalibrationEstimate& e) {
   std::ostringstream os;
@@ -54,6 +71,7 @@ ResultStreams::ResultStreams(const std::string& dir, double event_horizon)
     : events_path_(dir + "/events.txt"),
       realtime_(withHeader(dir + "/trajectory_realtime.txt", eval::kTumHeader)),
       keyframes_(withHeader(dir + "/trajectory_keyframes.txt", eval::kTumHeader)),
+      states_(withHeader(dir + "/states_keyframes.csv", kStatesHeader)),
       calibration_(withHeader(dir + "/calibration.csv", kCalibrationHeader)),
       timings_(withHeader(dir + "/timings.csv", kTimingsHeader)),
       events_(withHeader(events_path_, kEventsHeader)),
@@ -85,6 +103,7 @@ void ResultStreams::writeRealtime(const RealtimePose& p) {
 
 void ResultStreams::writeKeyframe(const KeyframeEstimate& k) {
   keyframes_.writeLine(eval::formatTumLine({k.t, k.p_w_b, k.q_w_b}));
+  states_.writeLine(statesLine(k));
 }
 
 void ResultStreams::writeCalibration(const CalibrationEstimate& c) { calibration_.writeLine(calibrationLine(c)); }

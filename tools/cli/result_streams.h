@@ -1,6 +1,6 @@
 // The streamed files of a `balins run` result folder: trajectory_realtime.txt,
-// trajectory_keyframes.txt, calibration.csv, timings.csv and events.txt
-// (columns, units and frames in docs/design.md, "The result folder").
+// trajectory_keyframes.txt, states_keyframes.csv, calibration.csv, timings.csv
+// and events.txt (columns, units and frames in docs/result_folder.md).
 //
 // Every line is written (LineFile: one write() per line) when the estimator
 // produces it, so the files are complete up to the last output whatever
@@ -26,7 +26,7 @@ namespace balins::cli {
 
 class ResultStreams {
  public:
-  // Creates (truncates) the five files in dir (which must exist) and writes
+  // Creates (truncates) the six files in dir (which must exist) and writes
   // their headers. Throws std::runtime_error naming a file it cannot create.
   ResultStreams(const std::string& dir, double event_horizon);
   // Writes the events still held (a run that ends on an error keeps them).
@@ -50,7 +50,7 @@ class ResultStreams {
   void releaseEvents(double up_to);
 
   std::string events_path_;
-  LineFile realtime_, keyframes_, calibration_, timings_, events_;
+  LineFile realtime_, keyframes_, states_, calibration_, timings_, events_;
   double event_horizon_;
   double newest_time_;
   double last_event_time_;
