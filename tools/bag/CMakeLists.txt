@@ -1,5 +1,5 @@
-# balins_bag: ROS1 bag (format 2.0) reader and message decoders, no ROS.
-# Chunks: none, bz2 (libbz2), lz4 frame format (liblz4).
+# balins_bag: ROS1 bag (format 2.0) reader and writer, message decoders and
+# encoders, no ROS. Chunks: none, bz2 (libbz2), lz4 frame format (liblz4).
 find_package(BZip2 REQUIRED)
 find_library(BALINS_LZ4_LIBRARY lz4 REQUIRED)
 find_path(BALINS_LZ4_INCLUDE_DIR lz4frame.h REQUIRED)
@@ -8,11 +8,14 @@ add_library(balins_bag
   bag_file.cpp
   bag_reader.cpp
   bag_recovery.cpp
+  bag_writer.cpp
+  chunk_compress.cpp
   chunk_decompress.cpp
   connection_record.cpp
   imu_decoder.cpp
   livox_decoder.cpp
   message_types.cpp
+  message_writers.cpp
   point_time_layout.cpp
   pointcloud2_decoder.cpp
   record_fields.cpp
