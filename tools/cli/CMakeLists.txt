@@ -19,9 +19,9 @@ target_link_libraries(balins PRIVATE balins_eval)
 # ROS1 bags (tools/bag).
 target_sources(balins PRIVATE cmd_bag.cpp)
 target_link_libraries(balins PRIVATE balins_bag)
-# Simulator (tools/sim).
+# Simulator (tools/sim), and its sequences written as bags (tools/dataset/dataset_bag.h).
 target_sources(balins PRIVATE cmd_simulate.cpp)
-target_link_libraries(balins PRIVATE balins_sim)
+target_link_libraries(balins PRIVATE balins_sim balins_dataset_bag)
 # The estimator (core/). The result files of `balins run` and its stop
 # signals are a library of their own, so that tests link them.
 add_library(balins_run_results STATIC line_file.cpp result_streams.cpp run_recorder.cpp stop_signals.cpp)

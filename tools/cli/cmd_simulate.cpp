@@ -5,6 +5,7 @@
 #include <cstring>
 #include <string>
 
+#include "tools/dataset/dataset_bag.h"
 #include "tools/sim/sim_config.h"
 #include "tools/sim/simulation.h"
 
@@ -14,7 +15,7 @@ namespace {
 
 void printSimulateHelp() {
   std::printf(
-      "usage: balins simulate --config FILE --out DIR [--seed N] [--duration S] [--quiet]\n\n"
+      "usage: balins simulate --config FILE --out DIR [--seed N] [--duration S] [--bag FILE] [--quiet]\n\n"
       "Simulates a LiDAR-inertial sequence (scene, trajectory, LiDAR, IMU) and writes a\n"
       "balins dataset directory: sensors.yaml, imu.csv, lidar/*.ply + lidar/index.csv,\n"
       "groundtruth.txt (TUM, IMU frame in w, IMU rate), groundtruth_states.csv, truth.yaml\n"
@@ -23,6 +24,13 @@ void printSimulateHelp() {
       "  --out DIR       output directory (created; files in it are overwritten)\n"
       "  --seed N        seed of every random choice (default 1); same seed, same data\n"
       "  --duration S    override the config's duration (s); the loop is rescaled to fit\n"
+      "  --bag FILE      also write the sequence as a ROS1 bag, in the layout of its LiDAR's driver\n"
+      "                  (Livox: livox_ros_driver/CustomMsg; spinning: PointCloud2, see --bag-layout)\n"
+      "                  plus sensor_msgs/Imu in imu.csv's unit, and beside it FILE.sensors.yaml, the\n"
+      "                  sensor setup for `balins run FILE --sensors FILE.sensors.yaml`\n"
+      "  --bag-layout L  spinning LiDAR: velodyne (default; `time` float32 s, stamp at the sweep end)\n"
+      "                  or ouster (`t` uint32 ns, stamp at the sweep start)\n"
+      "  --bag-compression C  none (default), bz2 or lz4 chunks\n"
       "  --quiet         no progress output\n");
 }
 
@@ -40,6 +48,7 @@ int runSimulate(int argc, char** argv) {
   unsigned long long seed = 1;
   double duration = -1.0;
   bool quiet = false;
+  std::string bag_path, bag_layout, bag_compression = "none";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -68,6 +77,12 @@ int runSimulate(int argc, char** argv) {
         std::fprintf(stderr, "balins simulate: --duration needs a positive number of seconds, got '%s'\n", argv[i]);
         return 2;
       }
+    } else if (a == "--bag") {
+      bag_path = value("--bag");
+    } else if (a == "--bag-layout") {
+      bag_layout = value("--bag-layout");
+    } else if (a == "--bag-compression") {
+      bag_compression = value("--bag-compression");
     } else if (a == "--quiet") {
       quiet = true;
     } else {
@@ -81,6 +96,25 @@ int runSimulate(int argc, char** argv) {
   }
   sim::SimConfig config = sim::loadSimConfig(config_path);
   if (duration > 0.0) config.duration = duration;
+  // The bag options are checked before the simulation, not after it.
+  dataset::DatasetBagOptions bag_options;
+  if (bag_path.empty() && (!bag_layout.empty() || bag_compression != "none")) {
+    std::fprintf(stderr, "balins simulate: --bag-layout and --bag-compression need --bag FILE\n");
+    return 2;
+  }
+  if (!bag_layout.empty()) {
+    if (config.lidar.model != "spinning") {
+      std::fprintf(stderr, "balins simulate: --bag-layout is for a spinning LiDAR; %s's %s is written as Livox CustomMsg\n",
+                   config_path.c_str(), config.lidar.model.c_str());
+      return 2;
+    }
+    bag_options.spinning_layout = dataset::parseSpinningBagLayout(bag_layout);
+  }
+  if (bag_compression != "none" && bag_compression != "bz2" && bag_compression != "lz4") {
+    std::fprintf(stderr, "balins simulate: --bag-compression must be none, bz2 or lz4, got '%s'\n", bag_compression.c_str());
+    return 2;
+  }
+  bag_options.compression = bag::parseCompression(bag_compression, "--bag-compression");
   if (!quiet) {
     std::fprintf(stderr, "simulate %s: %.1f s, seed %llu, %s + %s (%s), scene %s -> %s\n", config.name.c_str(),
                  config.duration, seed, config.lidar.model.c_str(), config.imu.noise_preset.c_str(),
@@ -108,6 +142,14 @@ int runSimulate(int argc, char** argv) {
     }
     if (in) std::fclose(in);
     if (out) std::fclose(out);
+  }
+  if (!bag_path.empty()) {
+    const auto bag = dataset::writeDatasetBag(out_dir, bag_path, bag_options);
+    if (!quiet) {
+      std::fprintf(stderr, "bag: %s (%s %zu messages, %s %zu messages, %s chunks); sensor setup %s\n",
+                   bag_path.c_str(), bag.setup.lidar.topic.c_str(), bag.lidar_messages, bag.setup.imu.topic.c_str(),
+                   bag.imu_messages, bag_compression.c_str(), dataset::setupPathForBag(bag_path).c_str());
+    }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!quiet) {

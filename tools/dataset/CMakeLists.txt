@@ -9,3 +9,8 @@ if(TARGET balins_core)
   add_library(balins_dataset_feed dataset_feed.cpp)
   target_link_libraries(balins_dataset_feed PUBLIC balins_dataset balins_core PRIVATE balins_warnings)
 endif()
+
+# A dataset folder as a ROS1 bag in its LiDAR driver's layout, with its sensor
+# setup (balins simulate --bag).
+add_library(balins_dataset_bag dataset_bag.cpp)
+target_link_libraries(balins_dataset_bag PUBLIC balins_dataset balins_bag balins_sensor_setup PRIVATE balins_warnings)
