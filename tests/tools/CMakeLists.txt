@@ -34,7 +34,7 @@ if(TARGET balins AND TARGET balins_sensor_setup)
   add_dependencies(test_run_bags balins)
 endif()
 
-# ROS1 bag reader and decoders (tools/bag).
+# ROS1 bag reader and writer, decoders and encoders (tools/bag).
 if(TARGET balins_bag)
   balins_add_test(test_bag
     SOURCES
@@ -44,6 +44,7 @@ if(TARGET balins_bag)
       test_bag_errors.cpp
       test_bag_cut.cpp
       test_bag_point_time.cpp
+      test_bag_writer.cpp
     LIBS balins_bag)
   target_compile_definitions(test_bag PRIVATE
     BALINS_BAG_WRITER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/write_test_bags.py")

@@ -122,18 +122,23 @@ std::vector<std::uint8_t> encodeLivoxCustomMsg(const RosHeader& header, std::uin
   return std::move(out.bytes());
 }
 
-Time rosTime(double t) {
-  if (!(t >= 0.0) || t >= 4294967295.0) {
-    throw BagError("time " + std::to_string(t) + " s is outside ROS time (0 .. 2^32 s)");
+Time rosTime(double t, double offset) {
+  if (!std::isfinite(t) || !std::isfinite(offset) || t < 0.0 || t > 4294967296.0) {
+    throw BagError("time " + std::to_string(t + offset) + " s is outside ROS time (0 .. 2^32 s)");
   }
-  // Whole seconds first, so that the nanoseconds keep the double's precision.
-  double sec = std::floor(t);
-  long long nsec = std::llround((t - sec) * 1e9);
-  if (nsec >= 1000000000) {
-    sec += 1.0;
-    nsec -= 1000000000;
+  const double sec = std::floor(t);
+  // t - sec is exact (Sterbenz); the sum keeps the offset's precision.
+  long long ns = std::llround(((t - sec) + offset) * 1e9);
+  long long whole = static_cast<long long>(sec) + ns / 1000000000;
+  ns %= 1000000000;
+  if (ns < 0) {
+    ns += 1000000000;
+    --whole;
   }
-  return Time{static_cast<std::uint32_t>(sec), static_cast<std::uint32_t>(nsec)};
+  if (whole < 0 || whole > 0xffffffffLL) {
+    throw BagError("time " + std::to_string(t + offset) + " s is outside ROS time (0 .. 2^32 s)");
+  }
+  return Time{static_cast<std::uint32_t>(whole), static_cast<std::uint32_t>(ns)};
 }
 
 }  // namespace balins::bag

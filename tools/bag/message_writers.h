@@ -50,8 +50,10 @@ struct LivoxPoint {
 std::vector<std::uint8_t> encodeLivoxCustomMsg(const RosHeader& header, std::uint64_t timebase_ns,
                                                std::uint8_t lidar_id, const std::vector<LivoxPoint>& points);
 
-// The ROS time nearest to t seconds (t >= 0); throws BagError outside what
-// a uint32 of seconds holds.
-Time rosTime(double t);
+// The ROS time nearest to t + offset seconds (>= 0), with offset added
+// after the whole seconds of t are split off, so that a small offset keeps
+// its nanoseconds on an epoch clock (a double near 1.7e9 s resolves only
+// 0.24 us). Throws BagError outside what a uint32 of seconds holds.
+Time rosTime(double t, double offset = 0.0);
 
 }  // namespace balins::bag

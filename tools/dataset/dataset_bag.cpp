@@ -105,7 +105,7 @@ std::vector<std::uint8_t> livoxMessage(const LidarFrame& f, std::uint32_t seq, c
   // timebase at the frame's timestamp, or at its earliest point when one
   // lies before it (float32 offsets a rounding step below 0): offset_time is
   // unsigned.
-  bag::RosHeader h{seq, bag::rosTime(f.timestamp + std::min(0.0, spanOf(f).first)),
+  bag::RosHeader h{seq, bag::rosTime(f.timestamp, std::min(0.0, spanOf(f).first)),
                    topicsOf(LidarLayout::kLivox).lidar_frame};
   const double residual = secondsAfter(f.timestamp, h.stamp);
   std::vector<bag::LivoxPoint> points;
@@ -136,7 +136,7 @@ std::vector<std::uint8_t> cloudMessage(const LidarFrame& f, LidarLayout layout, 
                                        const std::string& where) {
   const FrameSpan span = spanOf(f);
   const bool velodyne = layout == LidarLayout::kVelodyne;
-  bag::RosHeader h{seq, bag::rosTime(f.timestamp + (velodyne ? span.last : span.first)), topicsOf(layout).lidar_frame};
+  bag::RosHeader h{seq, bag::rosTime(f.timestamp, velodyne ? span.last : span.first), topicsOf(layout).lidar_frame};
   const double residual = secondsAfter(f.timestamp, h.stamp);
   std::vector<bag::PointFieldSpec> fields = {
       {"x", 0, bag::kFloat32}, {"y", 4, bag::kFloat32}, {"z", 8, bag::kFloat32}, {"intensity", 12, bag::kFloat32}};
@@ -158,7 +158,8 @@ std::vector<std::uint8_t> cloudMessage(const LidarFrame& f, LidarLayout layout, 
     put(data, at + 12, p.intensity);
     if (velodyne) {
       put(data, at + 16, static_cast<std::uint16_t>(p.line));
-      put(data, at + 18, static_cast<float>(residual + p.time_offset));
+      // <= 0 also when the stamp rounded the last point's time down by < 0.5 ns.
+      put(data, at + 18, static_cast<float>(std::min(0.0, residual + p.time_offset)));
     } else {
       put(data, at + 16, nanoseconds(residual + p.time_offset, where + ", point " + std::to_string(i)));
       put(data, at + 20, static_cast<std::uint16_t>(p.line));
@@ -214,9 +215,8 @@ DatasetBagSummary writeDatasetBag(const std::string& dir, const std::string& bag
                                                     ? livoxMessage(frame, static_cast<std::uint32_t>(i), where)
                                                     : cloudMessage(frame, layout, static_cast<std::uint32_t>(i), where);
       // Recorded when the sweep is complete, as a driver publishes it.
-      const double complete = frame.timestamp + spanOf(frame).last;
-      writeImuUpTo(complete);
-      writer.write(lidar_conn, bag::rosTime(complete), message);
+      writeImuUpTo(frame.timestamp + spanOf(frame).last);
+      writer.write(lidar_conn, bag::rosTime(frame.timestamp, spanOf(frame).last), message);
     }
     writeImuUpTo(std::numeric_limits<double>::infinity());
     writer.close();
