@@ -99,13 +99,15 @@ if(TARGET balins_ablate)
 endif()
 
 # Simulated sequences written as bags (balins simulate --bag): read by
-# python3-rosbag and checked against their dataset folders, and run from the
-# bag and from the folder (one test case, seconds in Release; it runs under
-# the sanitizers too).
+# python3-rosbag and checked against their dataset folders (fast, also under
+# the sanitizers), and run from the bag and from the folder (SLOW: estimator runs).
 if(TARGET balins)
   balins_add_test(test_sim_bags SOURCES test_sim_bags.cpp LIBS balins_eval)
-  target_compile_definitions(test_sim_bags PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
-    BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    BALINS_CHECK_SIM_BAG_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/check_sim_bag.py")
-  add_dependencies(test_sim_bags balins)
+  balins_add_test(test_sim_bag_runs SLOW SOURCES test_sim_bag_runs.cpp LIBS balins_eval)
+  foreach(t test_sim_bags test_sim_bag_runs)
+    target_compile_definitions(${t} PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
+      BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      BALINS_CHECK_SIM_BAG_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/check_sim_bag.py")
+    add_dependencies(${t} balins)
+  endforeach()
 endif()
