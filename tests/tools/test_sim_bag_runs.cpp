@@ -3,7 +3,7 @@
 // folder the bag was written from: the same trajectory up to what the bag
 // format rounds, and the ATE bound of a correct run. The sequences:
 // sim_bags.h, the Livox one at its full 20 s. SLOW: six estimator runs,
-// about 8 s in Release (95 s under ASan).
+// about 6 s in Release (95 s under ASan).
 #include <catch2/catch.hpp>
 
 #include <cmath>
