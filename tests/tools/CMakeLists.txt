@@ -34,7 +34,7 @@ if(TARGET balins AND TARGET balins_sensor_setup)
   add_dependencies(test_run_bags balins)
 endif()
 
-# ROS1 bag reader and decoders (tools/bag).
+# ROS1 bag reader and writer, decoders and encoders (tools/bag).
 if(TARGET balins_bag)
   balins_add_test(test_bag
     SOURCES
@@ -44,6 +44,7 @@ if(TARGET balins_bag)
       test_bag_errors.cpp
       test_bag_cut.cpp
       test_bag_point_time.cpp
+      test_bag_writer.cpp
     LIBS balins_bag)
   target_compile_definitions(test_bag PRIVATE
     BALINS_BAG_WRITER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/write_test_bags.py")
@@ -95,4 +96,18 @@ if(TARGET balins_ablate)
     target_compile_definitions(test_ablate_smoke PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>")
     add_dependencies(test_ablate_smoke balins)
   endif()
+endif()
+
+# Simulated sequences written as bags (balins simulate --bag): read by
+# python3-rosbag and checked against their dataset folders (fast, also under
+# the sanitizers), and run from the bag and from the folder (SLOW: estimator runs).
+if(TARGET balins)
+  balins_add_test(test_sim_bags SOURCES test_sim_bags.cpp LIBS balins_eval)
+  balins_add_test(test_sim_bag_runs SLOW SOURCES test_sim_bag_runs.cpp LIBS balins_eval)
+  foreach(t test_sim_bags test_sim_bag_runs)
+    target_compile_definitions(${t} PRIVATE BALINS_EXECUTABLE="$<TARGET_FILE:balins>"
+      BALINS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      BALINS_CHECK_SIM_BAG_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/check_sim_bag.py")
+    add_dependencies(${t} balins)
+  endforeach()
 endif()
