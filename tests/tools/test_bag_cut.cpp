@@ -62,4 +62,14 @@ TEST_CASE("Cut bag: bag info names the case; an intact bag reads its index", "[b
   writeFileBytes(kCutTmp + "unclosed.bag", unclosed);
   CHECK(readMessages(kCutTmp + "unclosed.bag") == readMessages(source));
   CHECK(BagReader(kCutTmp + "unclosed.bag").recovery().reason.find("index_pos is 0") != std::string::npos);
+  // Per-topic time ranges from the walk's entries: those of the index.
+  const auto walked = BagReader(kCutTmp + "unclosed.bag").topicTimeRanges();
+  const auto indexed = BagReader(source).topicTimeRanges();
+  REQUIRE(walked.size() == indexed.size());
+  for (const auto& [topic, range] : indexed) {
+    INFO(topic);
+    REQUIRE(walked.count(topic) == 1);
+    CHECK(walked.at(topic).start == range.start);
+    CHECK(walked.at(topic).end == range.end);
+  }
 }

@@ -53,15 +53,26 @@ void checkCruise(const std::string& file, const std::string& compression) {
   auto stream = bag.messages();
   CHECK(stream.size() == 8647);
   std::map<std::string, std::uint64_t> counted;
+  std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> read_times;  // first, last
   BagMessage m;
   std::uint64_t last = 0;
   while (stream.next(m)) {
     ++counted[m.connection->topic];
     CHECK(m.time.toNsec() >= last);
     last = m.time.toNsec();
+    read_times.try_emplace(m.connection->topic, last, last).first->second.second = last;
   }
   for (const auto& [topic, expected] : kCruiseTopics) CHECK(counted[topic] == expected.second);
   CHECK(last == bag.endTime().toNsec());
+  // Each topic's time range from the index alone: the first and last of its
+  // messages as read in time order.
+  const auto ranges = bag.topicTimeRanges();
+  CHECK(ranges.size() == kCruiseTopics.size());
+  for (const auto& [topic, range] : ranges) {
+    INFO(topic);
+    CHECK(range.start.toNsec() == read_times.at(topic).first);
+    CHECK(range.end.toNsec() == read_times.at(topic).second);
+  }
 }
 
 }  // namespace
@@ -133,6 +144,11 @@ TEST_CASE("Unsorted chunks: messages come in time order '1', '2', '3'", "[bag][r
   }
   CHECK(data == std::vector<std::string>{"1", "2", "3"});
   CHECK(times == std::vector<double>{1.0, 2.0, 3.0});
+  // The range is the earliest and latest time, not the first and last chunk's.
+  const auto ranges = bag.topicTimeRanges();
+  REQUIRE(ranges.count("foo") == 1);
+  CHECK(ranges.at("foo").start.toNsec() == 1000000000ull);
+  CHECK(ranges.at("foo").end.toNsec() == 3000000000ull);
 }
 
 TEST_CASE("A bag with no messages opens, lists nothing and iterates nothing", "[bag][real]") {
@@ -140,6 +156,7 @@ TEST_CASE("A bag with no messages opens, lists nothing and iterates nothing", "[
   CHECK(bag.topics().empty());
   CHECK(bag.messageCount() == 0);
   CHECK(bag.startTime().toNsec() == 0);
+  CHECK(bag.topicTimeRanges().empty());
   auto stream = bag.messages();
   BagMessage m;
   CHECK_FALSE(stream.next(m));

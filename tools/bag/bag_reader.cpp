@@ -430,6 +430,26 @@ std::vector<TopicInfo> BagReader::topics() const {
   return out;
 }
 
+std::map<std::string, TimeRange> BagReader::topicTimeRanges() const {
+  const BagIndex& index = *index_;
+  const std::vector<char> all(index.connections.size(), 1);
+  std::map<std::string, TimeRange> out;
+  std::vector<IndexEntry> entries;
+  for (std::uint32_t chunk = 0; chunk < index.chunks.size(); ++chunk) {
+    entries.clear();
+    readChunkIndex(index, chunk, all, entries);
+    for (const IndexEntry& e : entries) {
+      const Time t{static_cast<std::uint32_t>(e.time_ns / 1000000000ull),
+                   static_cast<std::uint32_t>(e.time_ns % 1000000000ull)};
+      const auto [it, inserted] = out.try_emplace(index.connections[e.connection].topic, TimeRange{t, t});
+      if (inserted) continue;
+      if (t < it->second.start) it->second.start = t;
+      if (it->second.end < t) it->second.end = t;
+    }
+  }
+  return out;
+}
+
 bool BagReader::hasTopic(const std::string& topic) const {
   return std::any_of(index_->connections.begin(), index_->connections.end(),
                      [&](const Connection& c) { return c.topic == topic; });

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -102,6 +103,11 @@ class BagReader {
   const IndexRecovery& recovery() const;
   // One entry per topic, sorted by name; counts from the chunk-info records.
   std::vector<TopicInfo> topics() const;
+  // Per topic with messages, by name: the earliest and latest record time,
+  // from the index-data records after each chunk (a bag without a usable
+  // index: the walk's entries). Unlike topics(), this reads the whole index
+  // (12 bytes a message), but still no chunk data.
+  std::map<std::string, TimeRange> topicTimeRanges() const;
   bool hasTopic(const std::string& topic) const;
   std::uint64_t messageCount() const;
   // Earliest and latest message time over all chunks; zero without messages.

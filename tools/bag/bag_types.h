@@ -47,6 +47,12 @@ struct TopicInfo {
   std::size_t connection_count = 0;
 };
 
+// The earliest and latest record time of one topic's messages.
+struct TimeRange {
+  Time start;
+  Time end;
+};
+
 // One chunk as its record header describes it.
 struct ChunkSummary {
   std::uint64_t position = 0;      // byte offset of the chunk record in the file

@@ -1,5 +1,6 @@
 // `balins bag info FILE`: what is in a ROS1 bag (topics, types, counts,
-// time range, compression), read by balins' own reader, like `rosbag info`.
+// time range, each topic's time range, compression), read by balins' own
+// reader, like `rosbag info`.
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -16,7 +17,8 @@ void printBagUsage(std::FILE* out) {
   std::fprintf(out,
                "usage: balins bag info FILE\n\n"
                "Prints what a ROS1 bag (format 2.0) holds: topics, message types and md5 sums,\n"
-               "message counts, time range, chunk compression (none, bz2, lz4) and size.\n"
+               "message counts, time range, chunk compression (none, bz2, lz4) and size, and\n"
+               "per topic the record times of its first and last message (s.ns, exact).\n"
                "Read without ROS by balins' own reader; only the index is read, no chunk is\n"
                "decompressed. A damaged bag gives an error with the byte offset and record.\n");
 }
@@ -112,6 +114,16 @@ int bagInfo(const std::string& path) {
                 t.message_count == 1 ? " " : "s", t.type.c_str());
     if (t.connection_count > 1) std::printf(" (%zu connections)", t.connection_count);
     std::printf("\n");
+    first = false;
+  }
+  // The record times (which order the bag) of each topic's first and last
+  // message, to the nanosecond as stored, and the span between them.
+  first = true;
+  for (const auto& [topic, range] : bag.topicTimeRanges()) {
+    const double span = 1e-9 * static_cast<double>(range.end.toNsec() - range.start.toNsec());
+    std::printf("%s%-*s %u.%09u - %u.%09u (%.6f s)\n", first ? "topic times:  " : "              ",
+                static_cast<int>(topic_width), topic.c_str(), range.start.sec, range.start.nsec, range.end.sec,
+                range.end.nsec, span);
     first = false;
   }
   return 0;
