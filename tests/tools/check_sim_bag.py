@@ -2,15 +2,18 @@
 """Reads a bag written by `balins simulate --bag` with Debian's python3-rosbag
 and checks it against the dataset folder it was written from: connection
 types and md5 sums (against the md5 genpy computes from the stored
-definition and against the installed message classes), message counts
-(imu.csv's lines, lidar/index.csv's frames), and every value of the first,
-a middle and the last IMU and LiDAR message against imu.csv and the PLY
-frames, with times compared as exact rationals.
+definition and against the installed message classes), the compression of
+every chunk, message counts (imu.csv's lines, lidar/index.csv's frames), and
+every value of the first, a middle and the last IMU and LiDAR message
+against imu.csv and the PLY frames, with times compared as exact rationals.
+Every message is read (so every chunk is decompressed), in rosbag's time order.
 
-usage: check_sim_bag.py DATASET_DIR BAG LAYOUT   (LAYOUT: livox, velodyne or ouster)
-Prints one JSON line {topic: {type, count, first_ns, last_ns}} of record
-times (ns as decimal strings) for the caller to compare with `balins bag info`; exits 1 with the
-first mismatch.
+usage: check_sim_bag.py DATASET_DIR BAG LAYOUT COMPRESSION [DATASET_DIR BAG LAYOUT COMPRESSION ...]
+  LAYOUT: livox, velodyne or ouster; COMPRESSION: none, bz2 or lz4
+  (several bags in one call: python3-rosbag's imports take a third of a second)
+Prints one JSON line {BAG: {topic: {type, count, first_ns, last_ns}}} of
+record times (ns as decimal strings, exact: a ROS time is whole ns) for the
+caller to compare with `balins bag info`; exits 1 with the first mismatch.
 """
 import json
 import math
@@ -77,15 +80,17 @@ def check_connections(bag, lidar_topic, imu_topic, lidar_type):
                (c.topic, c.md5sum, c.datatype, known[c.datatype]))
 
 
-def record_times(bag):
-    """topic -> [count, first record time ns, last ns], reading the index only (raw messages)."""
-    out = {}
-    for topic, _, t in bag.read_messages(raw=True):
-        ns = t.secs * 10**9 + t.nsecs
-        entry = out.setdefault(topic, [0, ns, ns])
-        entry[0] += 1
-        entry[1], entry[2] = min(entry[1], ns), max(entry[2], ns)
-    return out
+def check_compression(bag, compression):
+    found = sorted({h.compression for h in bag._chunk_headers.values()})
+    expect(found == [compression], "chunk compression %s, expected %s" % (found, compression))
+
+
+def add_record_time(times, topic, t):
+    """times: topic -> [count, first record time ns, last ns]."""
+    ns = t.secs * 10**9 + t.nsecs
+    entry = times.setdefault(topic, [0, ns, ns])
+    entry[0] += 1
+    entry[1], entry[2] = min(entry[1], ns), max(entry[2], ns)
 
 
 def check_imu(k, msg, t, row, frame_id):
@@ -145,50 +150,66 @@ def check_cloud(layout, msg, stamp, points, where):
                (i, float(rel)))
 
 
-def main():
-    directory, bag_path, layout = sys.argv[1:4]
+def check_bag(directory, bag_path, layout, compression):
+    """Checks one bag; returns {topic: {type, count, first_ns, last_ns}}."""
     lidar_topic, imu_topic, lidar_type, lidar_frame, imu_frame = LAYOUTS[layout]
     imu, _ = read_imu(directory)
     with open(os.path.join(directory, "lidar", "index.csv")) as f:
         files = [line.split(",")[2] for line in f.readlines()[1:] if line.strip()]
     bag = rosbag.Bag(bag_path)
-    try:
-        check_connections(bag, lidar_topic, imu_topic, lidar_type)
-        times = record_times(bag)
-        expect(times[imu_topic][0] == len(imu), "%d IMU messages, imu.csv has %d samples" % (times[imu_topic][0], len(imu)))
-        expect(times[lidar_topic][0] == len(files), "%d LiDAR messages, index.csv has %d frames" %
-               (times[lidar_topic][0], len(files)))
-        picks = {imu_topic: {0, len(imu) // 2, len(imu) - 1}, lidar_topic: {0, len(files) // 2, len(files) - 1}}
-        seen = {imu_topic: -1, lidar_topic: -1}
-        checked = 0
-        for topic, raw, t in bag.read_messages(raw=True):
-            seen[topic] += 1
-            k = seen[topic]
-            if k not in picks[topic]:
-                continue
-            msg = raw[4]()
-            msg.deserialize(raw[1])
-            if topic == imu_topic:
-                check_imu(k, msg, t, imu[k], imu_frame)
+    check_connections(bag, lidar_topic, imu_topic, lidar_type)
+    check_compression(bag, compression)
+    picks = {imu_topic: {0, len(imu) // 2, len(imu) - 1}, lidar_topic: {0, len(files) // 2, len(files) - 1}}
+    seen = {imu_topic: -1, lidar_topic: -1}
+    times = {}
+    checked = 0
+    for topic, raw, t in bag.read_messages(raw=True):
+        add_record_time(times, topic, t)
+        seen[topic] += 1
+        k = seen[topic]
+        if k not in picks[topic]:
+            continue
+        msg = raw[4]()
+        msg.deserialize(raw[1])
+        if topic == imu_topic:
+            check_imu(k, msg, t, imu[k], imu_frame)
+        else:
+            where = "LiDAR message %d (%s)" % (k, files[k])
+            stamp, points = read_ply(os.path.join(directory, "lidar", files[k]))
+            expect(msg.header.seq == k and msg.header.frame_id == lidar_frame, where + ": header " + str(msg.header))
+            last = exact(stamp) + exact(max(p[4] for p in points))
+            expect(abs(exact(t) - last) <= NS / 2, where + ": recorded at %s, not when its sweep ends" % t)
+            if layout == "livox":
+                check_livox(k, msg, stamp, points, where)
             else:
-                where = "LiDAR message %d (%s)" % (k, files[k])
-                stamp, points = read_ply(os.path.join(directory, "lidar", files[k]))
-                expect(msg.header.seq == k and msg.header.frame_id == lidar_frame, where + ": header " + str(msg.header))
-                last = exact(stamp) + exact(max(p[4] for p in points))
-                expect(abs(exact(t) - last) <= NS / 2, where + ": recorded at %s, not when its sweep ends" % t)
-                if layout == "livox":
-                    check_livox(k, msg, stamp, points, where)
-                else:
-                    check_cloud(layout, msg, stamp, points, where)
-            checked += 1
-        expect(checked == sum(len(p) for p in picks.values()), "only %d of the chosen messages were read" % checked)
-    except Mismatch as e:
-        print("%s: %s" % (bag_path, e), file=sys.stderr)
-        sys.exit(1)
+                check_cloud(layout, msg, stamp, points, where)
+        checked += 1
+    bag.close()
+    expect(checked == sum(len(p) for p in picks.values()), "only %d of the chosen messages were read" % checked)
+    count = {topic: times.get(topic, [0])[0] for topic in (imu_topic, lidar_topic)}
+    expect(count[imu_topic] == len(imu), "%d IMU messages, imu.csv has %d samples" % (count[imu_topic], len(imu)))
+    expect(count[lidar_topic] == len(files), "%d LiDAR messages, index.csv has %d frames" %
+           (count[lidar_topic], len(files)))
     types = {imu_topic: "sensor_msgs/Imu", lidar_topic: lidar_type}
     # Times as strings: a JSON number (a double) holds 1.7e18 ns only to 256 ns.
-    print(json.dumps({topic: {"type": types[topic], "count": c, "first_ns": str(a), "last_ns": str(b)}
-                      for topic, (c, a, b) in times.items()}))
+    return {topic: {"type": types[topic], "count": c, "first_ns": str(a), "last_ns": str(b)}
+            for topic, (c, a, b) in times.items()}
+
+
+def main():
+    args = sys.argv[1:]
+    if not args or len(args) % 4:
+        print(__doc__, file=sys.stderr)
+        sys.exit(2)
+    out = {}
+    for i in range(0, len(args), 4):
+        directory, bag_path, layout, compression = args[i:i + 4]
+        try:
+            out[bag_path] = check_bag(directory, bag_path, layout, compression)
+        except Mismatch as e:
+            print("%s: %s" % (bag_path, e), file=sys.stderr)
+            sys.exit(1)
+    print(json.dumps(out))
 
 
 if __name__ == "__main__":

@@ -102,7 +102,7 @@ double alignedAte(const SimBag& b, const char* input) {
 
 TEST_CASE("simulated bags through balins run: the dataset folder's trajectory, within the ATE bound",
           "[sim][bag][run]") {
-  const std::vector<SimBag> bags = test::prepareSimBags("sim_bags_runs", 20.0);
+  const std::vector<SimBag> bags = test::prepareSimBags("sim_bags_runs", 20.0, 7.5);
   for (const SimBag& b : bags) {
     INFO(b.name << " (" << b.layout << ")");
     runBoth(b);

@@ -1,0 +1,28 @@
+# A short spinning sequence for the chunk compressions test_sim_bags checks
+# beyond its main bags (sim_bags.h): the simulator's shortest motion (5 s),
+# 16 rings at 8 deg azimuth steps (720 rays a sweep) so that each bag costs
+# well under a second to write and read, yet fills more than one 768 KiB
+# chunk. On an epoch clock, as a recording has its stamps.
+name: sim_bag_short_spinning
+duration: 5.5
+time_origin: 1700000000
+scene_file: ../../configs/sim/scenes/campus.yaml
+motion:
+  style: robot
+  speed: 1.5
+  max_accel: 0.8
+  max_lateral_accel: 1.0
+  still_start: 0.25
+  still_end: 0.0
+  path: {kind: blob, aspect: 1.6, exponent: 2, wobble: 0.05}
+lidar:
+  model: spinning
+  frame_rate: 10
+  spinning: {rings: 16, min_elevation_deg: -15, max_elevation_deg: 15, points_per_revolution: 45}
+  mount: {p: [0.1, 0.0, 0.3]}
+imu:
+  preset: robot
+  rate: 200
+  axes: FLU
+calibration:
+  time_delay: 0.0
