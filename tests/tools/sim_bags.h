@@ -4,7 +4,8 @@
 //   1.5 m/s; Mid-70 CustomMsg, lz4 chunks) and
 //   tests/data/rosbag/sim_campus_spinning.yaml (on an epoch clock, 16 rings
 //   at 4 deg azimuth steps: 1440 rays a sweep) in the Velodyne layout
-//   (uncompressed) and in the Ouster layout (bz2), at the durations asked;
+//   (uncompressed) and in the Ouster layout (bz2), at the durations asked
+//   (--duration: the same still start, the loop scaled to the driving time);
 // - every layout with every chunk compression (prepareAllLayoutBags), on
 //   the short sequences tests/tools/sim_bag_short_{livox,spinning}.yaml.
 #pragma once

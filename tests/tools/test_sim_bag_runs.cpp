@@ -2,8 +2,8 @@
 // the sensor setup written beside them, against the run of the dataset
 // folder the bag was written from: the same trajectory up to what the bag
 // format rounds, and the ATE bound of a correct run. The sequences:
-// sim_bags.h, the Livox one at its full 20 s. SLOW: six estimator runs,
-// about 6 s in Release (95 s under ASan).
+// sim_bags.h, the Livox one at its full 20 s, the spinning one at 12 s (2 s
+// still, 10 s driving). SLOW: six estimator runs, about 8 s in Release.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -35,7 +35,7 @@ constexpr double kKeyframeTimeTolerance = 5e-9;  // s
 double imuTimeTolerance(double t) { return 1e-9 + 2.0 * (std::nextafter(t, 1e300) - t); }
 // A point time off by 4 ns moves the point by v dt + w r dt < 0.5 um (1.5
 // m/s, 1 rad/s at 100 m); the solver's stopping rule and the marginalization
-// make of that (measured) 0.016 um on the Livox sequence, 0.1 um in the
+// make of that (measured) 0.016 um on the Livox sequence, 0.12 um in the
 // Ouster layout, and nothing in the Velodyne layout: there the bag's
 // nanoseconds round to the same doubles, whose ulp on the epoch clock is
 // 0.24 us, and the two runs agree to the last digit. quick_campus cut to
@@ -50,11 +50,18 @@ constexpr double kRotationTolerance = 1e-6;  // rad: 0.1 mm over 100 m
 // - quick_campus (20 s): tests/core/test_estimator_e2e.cpp's bound for this
 //   sequence, 3 cm random at 3 sigma + 5 cm from the map's voxel centroids
 //   on curved surfaces (measured here: 26 mm);
-// - the spinning sequence: examples/replay_bag's bound on the same data,
-//   20 mm, which a run without per-point times (60-76 mm there) exceeds
-//   (measured here: 4.7 mm in both layouts).
+// - the spinning sequence: 20 mm, the range noise of its simulated LiDAR
+//   (an estimate at the level of its measurements; examples/replay_bag's
+//   bound on the 7.5 s recording of the same configuration, for the same
+//   reason). Measured here at 12 s: 5.3 mm in both layouts; the Velodyne
+//   bag with every `time` field 0 (no deskew) 75 mm, so the bound fails a
+//   misread time field and leaves a correct run 4x its error.
 constexpr double kLivoxAteBound = 0.08;     // m
 constexpr double kSpinningAteBound = 0.02;  // m
+
+// s: the spinning sequence as long as a short recording run in CI would be
+// (10-20 s), its still start kept (2 s) and the rest driving.
+constexpr double kSpinningDuration = 12.0;
 
 std::string runDir(const SimBag& b, const char* input) {
   return b.dir + "/run_" + b.name + "_" + input;
@@ -102,7 +109,7 @@ double alignedAte(const SimBag& b, const char* input) {
 
 TEST_CASE("simulated bags through balins run: the dataset folder's trajectory, within the ATE bound",
           "[sim][bag][run]") {
-  const std::vector<SimBag> bags = test::prepareSimBags("sim_bags_runs", 20.0, 7.5);
+  const std::vector<SimBag> bags = test::prepareSimBags("sim_bags_runs", 20.0, kSpinningDuration);
   for (const SimBag& b : bags) {
     INFO(b.name << " (" << b.layout << ")");
     runBoth(b);
