@@ -1,12 +1,14 @@
-# A short Livox sequence for the chunk compressions test_sim_bags checks
-# beyond its main bags (sim_bags.h): the simulator's shortest motion (5 s),
-# with few points (dropout 0.9: about 1000 a frame) so that each bag costs
+# A short Livox sequence that test_sim_bags writes as a bag in each chunk
+# compression (sim_bags.h): the simulator's shortest motion (5 s), with
+# few points (dropout 0.9: about 600 a frame) so that each bag costs
 # well under a second to write and read, yet fills more than one 768 KiB
-# chunk. On an epoch clock, as a recording has its stamps.
+# chunk (about 1 MB uncompressed). The open square scene casts the rays in
+# half the campus scene's time (under ASan: 2.4 s instead of 6 s).
+# On an epoch clock, as a recording has its stamps.
 name: sim_bag_short_livox
 duration: 5.5
 time_origin: 1700000000
-scene_file: ../../configs/sim/scenes/campus.yaml
+scene_file: ../../configs/sim/scenes/square.yaml
 motion:
   style: robot
   speed: 1.5

@@ -1,12 +1,15 @@
-# A short spinning sequence for the chunk compressions test_sim_bags checks
-# beyond its main bags (sim_bags.h): the simulator's shortest motion (5 s),
-# 16 rings at 8 deg azimuth steps (720 rays a sweep) so that each bag costs
-# well under a second to write and read, yet fills more than one 768 KiB
-# chunk. On an epoch clock, as a recording has its stamps.
+# A short spinning sequence that test_sim_bags writes as a bag in both
+# layouts and each chunk compression (sim_bags.h): the simulator's shortest
+# motion (5 s), 16 rings at 8 deg azimuth steps (720 rays a sweep) so that
+# each bag costs well under a second to write and read, yet fills more than
+# one 768 KiB chunk (about 1 MB uncompressed). The open square scene casts
+# the rays in half the campus scene's time (the Livox one under ASan: 2.4 s
+# instead of 6 s).
+# On an epoch clock, as a recording has its stamps.
 name: sim_bag_short_spinning
 duration: 5.5
 time_origin: 1700000000
-scene_file: ../../configs/sim/scenes/campus.yaml
+scene_file: ../../configs/sim/scenes/square.yaml
 motion:
   style: robot
   speed: 1.5

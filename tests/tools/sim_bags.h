@@ -70,7 +70,7 @@ inline std::vector<SimBag> prepareSimBags(const std::string& folder, double livo
 }
 
 // Every bag the simulator can write: each LiDAR layout with each chunk
-// compression, on the short sequences (5.5 s, 1-1.4 MB: two chunks each).
+// compression, on the short sequences (5.5 s, about 1 MB: two chunks each).
 inline std::vector<SimBag> prepareAllLayoutBags(const std::string& folder) {
   const std::string dir = freshSimBagDir(folder);
   std::vector<SimBag> bags;

@@ -6,8 +6,8 @@
 // first, a middle and the last IMU and LiDAR message against the dataset
 // folder), and `balins bag info` against what python3-rosbag reads: counts,
 // types, compression and each topic's first and last record time, to the
-// nanosecond. The sequences: sim_bags.h's short ones (5.5 s; about 5 s in
-// Release, 17 s under ASan).
+// nanosecond. The sequences: sim_bags.h's short ones (5.5 s; about 2 s in
+// Release, 9 s under ASan).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
