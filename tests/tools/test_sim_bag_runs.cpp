@@ -3,7 +3,7 @@
 // folder the bag was written from: the same trajectory up to what the bag
 // format rounds, and the ATE bound of a correct run. The sequences:
 // sim_bags.h, the Livox one at its full 20 s, the spinning one at 12 s (2 s
-// still, 10 s driving). SLOW: six estimator runs, about 8 s in Release.
+// still, 10 s driving). SLOW: six estimator runs, about 9 s in Release.
 #include <catch2/catch.hpp>
 
 #include <cmath>
