@@ -13,6 +13,13 @@
 
 namespace balins::test {
 
+// A command line through the shell (for redirections and pipes); its exit
+// status as std::system returns it.
+inline int runShell(const std::string& command) { return std::system(command.c_str()); }
+
+// The balins executable, quoted for such a command line.
+inline std::string balinsExecutable() { return std::string("'") + BALINS_EXECUTABLE + "'"; }
+
 // Starts argv[0] with its arguments; stdout goes to /dev/null, stderr to
 // stderr_path ("" for /dev/null).
 inline pid_t startChild(const std::vector<std::string>& args, const std::string& stderr_path = "") {

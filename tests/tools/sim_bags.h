@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/tools/child_process.h"
+
 namespace balins::test {
 
 struct SimBag {
@@ -31,9 +33,6 @@ struct SimBag {
 inline std::string SimBag::dataset() const { return dir + "/" + name; }
 inline std::string SimBag::bag() const { return dir + "/" + name + ".bag"; }
 inline std::string SimBag::setup() const { return dir + "/" + name + ".sensors.yaml"; }
-
-inline int runShell(const std::string& command) { return std::system(command.c_str()); }
-inline std::string balinsExecutable() { return std::string("'") + BALINS_EXECUTABLE + "'"; }
 
 // Creates BALINS_TEST_TMP_DIR/<folder> afresh (one per test executable:
 // ctest runs them side by side) and returns it.

@@ -9,7 +9,6 @@
 // extrinsic guess and noise from the dataset's sensors.yaml.
 #include <catch2/catch.hpp>
 
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -17,6 +16,7 @@
 #include <string>
 
 #include "core/config/sensor_setup.h"
+#include "tests/tools/child_process.h"
 #include "tests/tools/documented_result_folder.h"
 #include "tools/dataset/dataset_io.h"
 #include "tools/eval/json_value.h"
@@ -32,23 +32,22 @@ namespace {
 const std::string kDir = std::string(BALINS_TEST_TMP_DIR) + "/run_bags";
 const std::string kData = kDir + "/quick_campus_10s";
 
+using test::balinsExecutable;
 using test::readText;
-
-int shell(const std::string& command) { return std::system(command.c_str()); }
-
-std::string executable() { return std::string("'") + BALINS_EXECUTABLE + "'"; }
+using test::runShell;
 
 // The simulated sequence, its bags and the dataset run, once per process.
 void prepare() {
   static bool done = false;
   if (done) return;
-  REQUIRE(shell("rm -rf '" + kDir + "' && mkdir -p '" + kDir + "/bags'") == 0);
-  REQUIRE(shell(executable() + " simulate --config '" + BALINS_SOURCE_DIR + "/configs/sim/quick_campus.yaml' --seed 1" +
-                " --duration 10 --out '" + kData + "' > '" + kDir + "/simulate.log' 2>&1") == 0);
-  const int rc = shell("/usr/bin/python3 '" + std::string(BALINS_SETUP_BAG_SCRIPT) + "' '" + kData + "' '" + kDir +
+  REQUIRE(runShell("rm -rf '" + kDir + "' && mkdir -p '" + kDir + "/bags'") == 0);
+  REQUIRE(runShell(balinsExecutable() + " simulate --config '" + BALINS_SOURCE_DIR +
+                   "/configs/sim/quick_campus.yaml' --seed 1 --duration 10 --out '" + kData + "' > '" + kDir +
+                   "/simulate.log' 2>&1") == 0);
+  const int rc = runShell("/usr/bin/python3 '" + std::string(BALINS_SETUP_BAG_SCRIPT) + "' '" + kData + "' '" + kDir +
                        "/bags' > '" + kDir + "/writer.log' 2>&1");
   if (rc != 0) FAIL("the bag writer failed; python3-rosbag is needed (tools/install_deps.sh); see " << kDir << "/writer.log");
-  REQUIRE(shell(executable() + " run '" + kData + "' --out '" + kDir + "/dataset_run' --quiet > /dev/null") == 0);
+  REQUIRE(runShell(balinsExecutable() + " run '" + kData + "' --out '" + kDir + "/dataset_run' --quiet > /dev/null") == 0);
   done = true;
 }
 
@@ -70,8 +69,8 @@ std::string setupFile(const std::string& layout, const std::string& preset, cons
 // Runs a bag with only --sensors; returns the exit code, stderr in *err.
 int runBag(const std::string& layout, const std::string& setup, const std::string& out, std::string* err) {
   const std::string log = out + ".stderr";
-  const int rc = shell(executable() + " run '" + kDir + "/bags/" + layout + ".bag' --sensors '" + setup + "' --out '" + out +
-                       "' --quiet > /dev/null 2> '" + log + "'");
+  const int rc = runShell(balinsExecutable() + " run '" + kDir + "/bags/" + layout + ".bag' --sensors '" + setup +
+                          "' --out '" + out + "' --quiet > /dev/null 2> '" + log + "'");
   *err = readText(log);
   return rc;
 }
@@ -170,22 +169,22 @@ TEST_CASE("run bags: driver layouts, no time field, wrong units, input detection
   SECTION("inputs detected by content; flags a dataset folder cannot honour are refused") {
     const std::string out = kDir + "/run_input";
     const auto fails = [&](const std::string& args, const std::string& message) {
-      const int rc =
-          shell(executable() + " run " + args + " --out '" + out + "' --quiet > /dev/null 2> '" + out + ".err'");
+      const int rc = runShell(balinsExecutable() + " run " + args + " --out '" + out + "' --quiet > /dev/null 2> '" +
+                              out + ".err'");
       const std::string err = readText(out + ".err");
       INFO(args << ": " << err);
       CHECK(rc != 0);
       CHECK_THAT(err, Contains(message));
     };
-    REQUIRE(shell("mkdir -p '" + kDir + "/ros2' && touch '" + kDir + "/ros2/metadata.yaml'") == 0);
+    REQUIRE(runShell("mkdir -p '" + kDir + "/ros2' && touch '" + kDir + "/ros2/metadata.yaml'") == 0);
     fails("'" + kDir + "/ros2'", "a ROS2 bag folder");
-    REQUIRE(shell("printf '\\211MCAP0\\r\\n' > '" + kDir + "/x.mcap'") == 0);
+    REQUIRE(runShell("printf '\\211MCAP0\\r\\n' > '" + kDir + "/x.mcap'") == 0);
     fails("'" + kDir + "/x.mcap'", "an MCAP file");
     fails("'" + kData + "' --accel-unit g", "--accel-unit g disagrees with the dataset");
     fails("'" + kData + "' --sensors '" + BALINS_SOURCE_DIR + "/configs/sensors/ouster.yaml'", "is for bags");
     // A bag named in capitals is still a bag; a preset alone warns about the defaults it leaves.
-    REQUIRE(shell("cp '" + kDir + "/bags/velodyne.bag' '" + kDir + "/VELODYNE.BAG'") == 0);
-    REQUIRE(shell(executable() + " run '" + kDir + "/VELODYNE.BAG' --sensors '" + BALINS_SOURCE_DIR +
+    REQUIRE(runShell("cp '" + kDir + "/bags/velodyne.bag' '" + kDir + "/VELODYNE.BAG'") == 0);
+    REQUIRE(runShell(balinsExecutable() + " run '" + kDir + "/VELODYNE.BAG' --sensors '" + BALINS_SOURCE_DIR +
                   "/configs/sensors/velodyne.yaml' --out '" + out + "' --quiet > /dev/null") == 0);
     const std::string summary = readText(out + "/summary.txt");
     CHECK_THAT(summary, Contains("WARNING          the extrinsic guess is the default"));
