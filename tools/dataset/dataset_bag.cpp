@@ -81,10 +81,15 @@ double secondsAfter(double t, bag::Time stamp) {
   return (t - static_cast<double>(stamp.sec)) - 1e-9 * static_cast<double>(stamp.nsec);
 }
 
+// A point's time after its stamp in uint32 ns. The stamp is rounded to the
+// nanosecond, so the earliest point may lie up to 0.5 ns before it: 0; a
+// point further before the stamp is an error, not a time to clamp.
 std::uint32_t nanoseconds(double seconds, const std::string& what) {
-  const long long ns = std::max(0LL, std::llround(seconds * 1e9));  // -0.5 ns of a stamp's rounding: 0
-  if (ns > 0xffffffffLL) throw std::invalid_argument(what + ": " + std::to_string(seconds) + " s does not fit uint32 ns");
-  return static_cast<std::uint32_t>(ns);
+  const long long ns = std::llround(seconds * 1e9);
+  if (ns < -1 || ns > 0xffffffffLL) {
+    throw std::invalid_argument(what + ": " + std::to_string(seconds) + " s after the stamp does not fit uint32 ns");
+  }
+  return static_cast<std::uint32_t>(std::max(0LL, ns));
 }
 
 struct FrameSpan {
@@ -101,11 +106,12 @@ FrameSpan spanOf(const LidarFrame& f) {
   return s;
 }
 
-std::vector<std::uint8_t> livoxMessage(const LidarFrame& f, std::uint32_t seq, const std::string& where) {
+std::vector<std::uint8_t> livoxMessage(const LidarFrame& f, const FrameSpan& span, std::uint32_t seq,
+                                       const std::string& where) {
   // timebase at the frame's timestamp, or at its earliest point when one
   // lies before it (float32 offsets a rounding step below 0): offset_time is
   // unsigned.
-  bag::RosHeader h{seq, bag::rosTime(f.timestamp, std::min(0.0, spanOf(f).first)),
+  bag::RosHeader h{seq, bag::rosTime(f.timestamp, std::min(0.0, span.first)),
                    topicsOf(LidarLayout::kLivox).lidar_frame};
   const double residual = secondsAfter(f.timestamp, h.stamp);
   std::vector<bag::LivoxPoint> points;
@@ -132,9 +138,8 @@ void put(std::vector<std::uint8_t>& data, std::size_t at, T v) {
 }
 
 // x y z intensity float32 at 0..15, then the layout's ring and time fields.
-std::vector<std::uint8_t> cloudMessage(const LidarFrame& f, LidarLayout layout, std::uint32_t seq,
-                                       const std::string& where) {
-  const FrameSpan span = spanOf(f);
+std::vector<std::uint8_t> cloudMessage(const LidarFrame& f, const FrameSpan& span, LidarLayout layout,
+                                       std::uint32_t seq, const std::string& where) {
   const bool velodyne = layout == LidarLayout::kVelodyne;
   bag::RosHeader h{seq, bag::rosTime(f.timestamp, velodyne ? span.last : span.first), topicsOf(layout).lidar_frame};
   const double residual = secondsAfter(f.timestamp, h.stamp);
@@ -210,13 +215,15 @@ DatasetBagSummary writeDatasetBag(const std::string& dir, const std::string& bag
     };
     for (std::size_t i = 0; i < ds.frameCount(); ++i) {
       const LidarFrame frame = ds.readFrame(i);
+      const FrameSpan span = spanOf(frame);
       const std::string where = dir + "/lidar/" + ds.frameIndex(i).file;
+      const auto seq = static_cast<std::uint32_t>(i);
       const std::vector<std::uint8_t> message = layout == LidarLayout::kLivox
-                                                    ? livoxMessage(frame, static_cast<std::uint32_t>(i), where)
-                                                    : cloudMessage(frame, layout, static_cast<std::uint32_t>(i), where);
+                                                    ? livoxMessage(frame, span, seq, where)
+                                                    : cloudMessage(frame, span, layout, seq, where);
       // Recorded when the sweep is complete, as a driver publishes it.
-      writeImuUpTo(frame.timestamp + spanOf(frame).last);
-      writer.write(lidar_conn, bag::rosTime(frame.timestamp, spanOf(frame).last), message);
+      writeImuUpTo(frame.timestamp + span.last);
+      writer.write(lidar_conn, bag::rosTime(frame.timestamp, span.last), message);
     }
     writeImuUpTo(std::numeric_limits<double>::infinity());
     writer.close();
