@@ -97,3 +97,23 @@ TEST_CASE("simulate --bag: python3-rosbag reads every bag the simulator writes, 
     checkBagInfo(b, read.at(b.bag(), "rosbag.json"));
   }
 }
+
+TEST_CASE("simulate --bag: wrong bag options are refused before anything is simulated", "[sim][bag]") {
+  const std::string dir = test::freshSimBagDir("sim_bags_options");
+  const std::string livox = std::string(BALINS_SOURCE_DIR) + "/tests/tools/sim_bag_short_livox.yaml";
+  const std::string spinning = std::string(BALINS_SOURCE_DIR) + "/tests/tools/sim_bag_short_spinning.yaml";
+  const auto refused = [&](const std::string& config, const std::string& options, const std::string& message) {
+    const std::string out = dir + "/out", err = dir + "/err.txt";
+    const int rc = runShell(test::balinsExecutable() + " simulate --config '" + config + "' --out '" + out + "' " +
+                            options + " --quiet > /dev/null 2> '" + err + "'");
+    const std::string text = test::readText(err);
+    INFO(options << ": " << text);
+    CHECK(rc != 0);
+    CHECK_THAT(text, Catch::Contains(message));
+    CHECK(runShell("test -e '" + out + "'") != 0);  // nothing written
+  };
+  refused(spinning, "--bag-layout ouster", "--bag-layout and --bag-compression need --bag FILE");
+  refused(livox, "--bag '" + dir + "/a.bag' --bag-layout ouster", "--bag-layout is for a spinning LiDAR");
+  refused(spinning, "--bag '" + dir + "/a.bag' --bag-layout hesai", "'hesai': velodyne or ouster");
+  refused(spinning, "--bag '" + dir + "/a.bag' --bag-compression zip", "--bag-compression must be none, bz2 or lz4");
+}
